@@ -21,6 +21,9 @@ __all__ = [
     "as_uniform_grid",
     "as_polynomial",
     "as_square_matrix",
+    "as_flag",
+    "as_generator",
+    "as_increasing",
 ]
 
 
@@ -40,6 +43,8 @@ def as_array(
     min_size: int = 1,
     finite: bool = True,
     complex_ok: bool = False,
+    nonnegative: bool = False,
+    positive: bool = False,
 ) -> np.ndarray:
     """Return ``value`` as a float (or complex) ndarray, or raise naming ``name``.
 
@@ -57,6 +62,8 @@ def as_array(
         Refuse NaN and infinity (default True).
     complex_ok : bool
         Accept complex values (default False: complex input is a TypeError).
+    nonnegative, positive : bool
+        Refuse negative (or, with ``positive``, zero and negative) elements.
     """
     if isinstance(value, (str, bytes, dict, set)) or value is None:
         raise TypeError(f"{name} must be an array of numbers, got {type(value).__name__} "
@@ -82,6 +89,13 @@ def as_array(
         raise ValueError(f"{name} must have at least {min_size} element(s), got {arr.size}")
     if finite and not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite (no NaN or inf), got {_show(value)}")
+    if (positive or nonnegative) and arr.dtype.kind == "c":
+        raise TypeError(f"{name} must be real to be checked for sign, got complex values")
+    if positive and np.any(~(arr > 0)):
+        raise ValueError(f"{name} must be positive everywhere, got minimum {np.min(arr)!r}")
+    if nonnegative and np.any(~(arr >= 0)):
+        raise ValueError(f"{name} must be zero or positive everywhere, got minimum "
+                         f"{np.min(arr)!r}")
     return arr
 
 
@@ -159,6 +173,48 @@ def as_uniform_grid(t, name: str, *, min_size: int = 2, rtol: float = 1e-6) -> n
         raise ValueError(f"{name} must be uniformly spaced; its steps range from "
                          f"{steps.min():.6g} to {steps.max():.6g}")
     return grid
+
+
+def as_increasing(value, name: str, *, strict: bool = True, min_size: int = 2,
+                  **kwargs) -> np.ndarray:
+    """Return a 1-D array whose elements increase (strictly by default), or raise naming ``name``.
+
+    Other keywords (``nonnegative``, ``positive``, ``finite``) are passed to :func:`as_array`.
+    """
+    arr = as_array(value, name, ndim=1, min_size=min_size, **kwargs)
+    steps = np.diff(arr)
+    if np.any(steps <= 0) if strict else np.any(steps < 0):
+        k = int(np.argmax(steps <= 0) if strict else np.argmax(steps < 0))
+        word = "strictly increasing" if strict else "non-decreasing"
+        raise ValueError(f"{name} must be {word}; element {k + 1} ({arr[k + 1]!r}) follows "
+                         f"{arr[k]!r}")
+    return arr
+
+
+def as_flag(value, name: str) -> bool:
+    """Return ``value`` as a bool if it is ``True`` or ``False`` (numpy bools too), else raise
+    a ``TypeError`` naming ``name``; 0, 1, strings and None are refused."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {type(value).__name__} "
+                        f"{_show(value)}")
+    return bool(value)
+
+
+def as_generator(rng, name: str = "rng") -> np.random.Generator:
+    """``numpy.random.default_rng(rng)``, or an error that names the argument.
+
+    ``rng`` may be None (fresh entropy), a non-negative int seed, a ``SeedSequence`` or a
+    ``numpy.random.Generator`` (returned as is).
+    """
+    if isinstance(rng, bool):
+        raise TypeError(f"{name} must be None, a non-negative int seed or a "
+                        f"numpy.random.Generator, got bool {rng!r}")
+    try:
+        return np.random.default_rng(rng)
+    except (TypeError, ValueError) as exc:
+        kind = ValueError if isinstance(exc, ValueError) else TypeError
+        raise kind(f"{name} must be None, a non-negative int seed or a numpy.random.Generator, "
+                   f"got {type(rng).__name__} {_show(rng)}") from exc
 
 
 def as_polynomial(coefficients, name: str, *, min_degree: int = 0) -> np.ndarray:

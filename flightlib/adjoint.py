@@ -27,9 +27,8 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm, solve_toeplitz
 
-from ._validation import as_array, as_int, as_scalar, as_square_matrix
-from .random_processes import _generator
-from .wind_models import ShapingFilter, _as_flag, filter_variance
+from ._validation import as_array, as_flag, as_generator, as_int, as_scalar, as_square_matrix
+from .wind_models import ShapingFilter, filter_variance
 
 __all__ = [
     "TimeVaryingSystem", "AscentTrajectory", "LaunchVehicle", "combined_system",
@@ -136,7 +135,7 @@ def variance_forward(system: TimeVaryingSystem, t, *, rtol: float = 1e-10,
     if np.any(np.diff(tt) <= 0):
         raise ValueError("t must be strictly increasing")
     rtol = as_scalar(rtol, "rtol", positive=True)
-    state = _as_flag(state, "state")
+    state = as_flag(state, "state")
     n = system.n_states
 
     def rhs(s, z):
@@ -274,7 +273,7 @@ def variance_monte_carlo(system: TimeVaryingSystem, t_end, n_paths, rng=None, *,
     _times(t_end, system, "t_end")
     n_paths = as_int(n_paths, "n_paths", low=3)
     dt = as_scalar(dt, "dt", positive=True)
-    rng = _generator(rng)
+    rng = as_generator(rng)
     k = max(int(np.ceil((t_end - system.t0) / dt)), 1)
     times = system.t0 + (t_end - system.t0) * np.arange(1, k + 1) / k
     h = (t_end - system.t0) / k

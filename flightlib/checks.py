@@ -1,15 +1,29 @@
-"""Check cells: assert a source's number against the computed one, and record it.
+"""Check cells: compare a computed number with the source's printed number or with an
+independent route, and record the comparison for the book's reproduction ledger.
 
-A chapter makes its checker once, ``check = for_chapter("04-modes")``, and then writes
+A chapter makes its checker once, ``check = for_chapter("04-modes")``. Every recorded check has
+a *kind*:
+
+``"source"``
+    ``expected`` is a number the source prints, typed as the source prints it (a literal, so a
+    reader can find it), and ``ref`` says where: the equation, table or figure.
+``"cross-check"``
+    ``expected`` comes from an independent route (another method, a simulation, a closed
+    form), and ``route`` says which.
 
 >>> check = for_chapter("doc-example", record=False)
->>> check("Etkin (2.5,5): static deflection 1/omega_n^2", computed=1 / 9.0, expected=0.1111,
-...       rtol=1e-3)
-✓ check passed: Etkin (2.5,5): static deflection 1/omega_n^2
+>>> check("static deflection 1/omega_n^2", computed=1 / 9.0, expected=0.1111,
+...       kind="source", ref="Etkin eq. (2.5,5)", rtol=1e-3)
+✓ source check passed: static deflection 1/omega_n^2
+>>> check("mean square of the filter output", computed=0.5, expected=0.5 + 1e-12,
+...       kind="cross-check", route="Lyapunov equation against the spectrum integral")
+✓ cross-check passed: mean square of the filter output
 
 A failed check raises ``AssertionError`` with both numbers, so nbval (and the book build) fail.
 Every check, passed or failed, is appended to ``build/ledger/<chapter>.json`` in the checkout;
-the book's reproduction ledger is made from those files.
+the book's reproduction ledger is made from those files. A demonstration of an identity (a
+quantity compared with itself, or with a formula equal to it by construction) is not a check:
+print it, do not record it.
 """
 
 from __future__ import annotations
@@ -21,9 +35,12 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validation import as_scalar
+from ._validation import as_choice, as_flag, as_scalar
 
-__all__ = ["Check", "for_chapter", "ledger_dir", "read_ledger"]
+__all__ = ["KINDS", "Check", "for_chapter", "ledger_dir", "read_ledger"]
+
+#: The kinds of recorded check: a number printed in the source, or two independent routes.
+KINDS = ("source", "cross-check")
 
 
 @dataclass(frozen=True)
@@ -37,9 +54,13 @@ class Check:
     rtol: float
     atol: float
     passed: bool
+    kind: str
+    reference: str  # where the source prints ``expected`` (source) or the route (cross-check)
 
     def __repr__(self) -> str:  # short, so a check cell's echo does not flood the page
-        return f"{'✓ check passed' if self.passed else '✗ check FAILED'}: {self.label}"
+        what = "source check" if self.kind == "source" else "cross-check"
+        return f"{'✓' if self.passed else '✗'} {what} {'passed' if self.passed else 'FAILED'}: " \
+               f"{self.label}"
 
 
 def ledger_dir() -> Path:
@@ -65,7 +86,7 @@ def _plain(value):
 
 
 def for_chapter(chapter: str, *, record: bool = True):
-    """Return ``check(label, computed, expected, rtol=1e-9, atol=0.0)`` for one chapter.
+    """Return ``check(label, computed, expected, *, kind, ref or route, rtol, atol)``.
 
     Parameters
     ----------
@@ -77,19 +98,43 @@ def for_chapter(chapter: str, *, record: bool = True):
     """
     if not isinstance(chapter, str) or not chapter:
         raise TypeError(f"chapter must be a non-empty string, got {chapter!r}")
-    if not isinstance(record, (bool, np.bool_)):
-        raise TypeError(f"record must be True or False, got {type(record).__name__} {record!r}")
+    record = as_flag(record, "record")
     path = ledger_dir() / f"{chapter}.json"
     entries: list[dict] = []
     if record:
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text("[]")
 
-    def check(label: str, computed, expected, *, rtol: float = 1e-9, atol: float = 0.0) -> Check:
+    def check(label: str, computed, expected, *, kind: str | None = None, ref: str | None = None,
+              route: str | None = None, rtol: float = 1e-9, atol: float = 0.0) -> Check:
         """Assert ``computed`` is close to ``expected`` (numpy ``isclose`` semantics, all
-        elements) and record the comparison; ``label`` names the source equation or figure."""
+        elements) and record the comparison.
+
+        ``label`` says what is compared; ``kind`` is ``"source"`` (then ``ref`` names the
+        equation, table or figure that prints ``expected``) or ``"cross-check"`` (then
+        ``route`` names the independent computation that gave ``expected``). State the reason
+        for ``rtol``/``atol`` (the printed rounding, an error estimate, a standard error) beside
+        the call.
+        """
         if not isinstance(label, str) or not label:
             raise TypeError(f"label must be a non-empty string, got {label!r}")
+        if kind is None:  # transitional: chapters not yet classified record "unclassified"
+            kind, reference = "unclassified", (ref or route or "").strip()
+        elif as_choice(kind, "kind", KINDS) == "source":
+            kind = "source"
+            if route is not None:
+                raise TypeError("route is for kind='cross-check'; a source check takes ref")
+            if not isinstance(ref, str) or not ref.strip():
+                raise TypeError(f"ref must name the equation, table or figure that prints the "
+                                f"expected value, got {ref!r}")
+            reference = ref.strip()
+        else:
+            kind = "cross-check"
+            if ref is not None:
+                raise TypeError("ref is for kind='source'; a cross-check takes route")
+            if not isinstance(route, str) or not route.strip():
+                raise TypeError(f"route must name the independent computation, got {route!r}")
+            reference = route.strip()
         rtol = as_scalar(rtol, "rtol", nonnegative=True)
         atol = as_scalar(atol, "atol", nonnegative=True)
         if isinstance(expected, (bool, str)) or isinstance(computed, (bool, str)):
@@ -100,7 +145,8 @@ def for_chapter(chapter: str, *, record: bool = True):
             if c.shape != e.shape and e.size != 1:
                 raise ValueError(f"computed has shape {c.shape} but expected has {e.shape}")
             passed = bool(np.all(np.isclose(c, e, rtol=rtol, atol=atol)))
-        result = Check(chapter, label, computed, expected, float(rtol), float(atol), passed)
+        result = Check(chapter, label, computed, expected, float(rtol), float(atol), passed,
+                       kind, reference)
         if record:
             try:
                 deviation = float(np.max(np.abs(np.asarray(computed) - np.asarray(expected))))
@@ -110,8 +156,9 @@ def for_chapter(chapter: str, *, record: bool = True):
                             "expected": _plain(expected), "deviation": deviation})
             path.write_text(json.dumps(entries, indent=1))
         if not passed:
-            raise AssertionError(f"{label}: computed {computed!r}, source gives {expected!r} "
-                                 f"(rtol={rtol}, atol={atol})")
+            other = "source gives" if kind == "source" else "independent route gives"
+            raise AssertionError(f"{label}: computed {computed!r}, {other} {expected!r} "
+                                 f"({reference}; rtol={rtol}, atol={atol})")
         return result
 
     return check

@@ -11,7 +11,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import is_color_like
 
-from ._validation import as_array, as_scalar
+from ._validation import as_array, as_flag, as_scalar
 
 __all__ = ["label", "splane", "stem_lines", "mark_unstable_region"]
 
@@ -27,12 +27,6 @@ def _text(value, name: str, *, optional: bool = False):
         return None
     if not isinstance(value, str):
         raise TypeError(f"{name} must be a string, got {type(value).__name__} {value!r:.40}")
-    return value
-
-
-def _flag(value, name: str) -> bool:
-    if not isinstance(value, bool):
-        raise TypeError(f"{name} must be True or False, got {value!r:.40}")
     return value
 
 
@@ -55,7 +49,7 @@ def label(ax, xlabel: str, ylabel: str, title: str | None = None, *, grid: bool 
     ax = _axes(ax)
     xlabel, ylabel = _text(xlabel, "xlabel"), _text(ylabel, "ylabel")
     title = _text(title, "title", optional=True)
-    grid = _flag(grid, "grid")
+    grid = as_flag(grid, "grid")
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     if title:
@@ -92,7 +86,7 @@ def splane(ax, poles=(), zeros=(), *, pole_label="poles", zero_label="zeros", co
     z = np.atleast_1d(as_array(zeros, "zeros", ndim=(0, 1), min_size=0, complex_ok=True))
     pole_label, zero_label = _text(pole_label, "pole_label"), _text(zero_label, "zero_label")
     color = _colour(color, "color")
-    axes_lines = _flag(axes_lines, "axes_lines")
+    axes_lines = as_flag(axes_lines, "axes_lines")
     if axes_lines:
         ax.axhline(0.0, color="0.6", lw=0.8, zorder=0)
         ax.axvline(0.0, color="0.6", lw=0.8, zorder=0)

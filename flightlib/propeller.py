@@ -33,7 +33,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.special import jv
 
-from ._validation import as_array, as_choice, as_int, as_scalar
+from ._validation import as_array, as_choice, as_flag, as_int, as_scalar
 from .variable_systems import sears
 
 __all__ = [
@@ -786,8 +786,7 @@ def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman"
     True
     """
     _check_propeller(prop)
-    if not isinstance(point, (bool, np.bool_)):
-        raise TypeError(f"point must be True or False, got {type(point).__name__} {point!r}")
+    point = as_flag(point, "point")
     ff = np.atleast_1d(as_array(f, "f", ndim=(0, 1)))
     sig = as_scalar(sigma, "sigma", nonnegative=True) / prop.tip_speed
     ell = as_scalar(scale, "scale", positive=True) / prop.radius

@@ -38,7 +38,15 @@ import scipy.integrate
 import scipy.signal
 from scipy.special import ndtr
 
-from flightlib._validation import as_array, as_choice, as_int, as_scalar, as_square_matrix
+from flightlib._validation import (
+    as_array,
+    as_choice,
+    as_flag,
+    as_generator,
+    as_int,
+    as_scalar,
+    as_square_matrix,
+)
 from flightlib.level_crossings import (
     characteristic_time,
     count_peaks,
@@ -193,8 +201,7 @@ def autocorrelation(x, dt, max_lag, *, y=None, demean=True):
         raise ValueError(f"y must have the shape of x {a.shape}, got {b.shape}")
     dt = as_scalar(dt, "dt", positive=True)
     max_lag = as_scalar(max_lag, "max_lag", nonnegative=True)
-    if not isinstance(demean, (bool, np.bool_)):
-        raise TypeError(f"demean must be True or False, got {type(demean).__name__} {demean!r}")
+    demean = as_flag(demean, "demean")
     n = a.shape[-1]
     k_max = int(round(max_lag / dt))
     if k_max >= n:
@@ -640,16 +647,6 @@ def _broadcastable(a, b, a_name, b_name):
                          f"{a.shape}") from exc
 
 
-def _generator(rng):
-    """``numpy.random.default_rng(rng)``, or an error that names ``rng``."""
-    try:
-        return np.random.default_rng(rng)
-    except (TypeError, ValueError) as exc:
-        kind = ValueError if isinstance(exc, ValueError) else TypeError
-        raise kind(f"rng must be None, a non-negative int seed or a numpy.random.Generator, "
-                   f"got {type(rng).__name__} {rng!r:.60}") from exc
-
-
 def bivariate_normal_pdf(v1, v2, sigma1, sigma2, sigma12=0.0):
     """Bivariate normal density, Etkin eq. (2.6,32).
 
@@ -822,7 +819,7 @@ def gaussian_process(spectrum: Callable, duration, dt, rng=None, *, n_paths=None
     if phi.shape != k.shape or not np.all(np.isfinite(phi)) or np.any(phi < 0):
         raise ValueError("spectrum must return finite, non-negative values of the shape of "
                          "its argument")
-    gen = _generator(rng)
+    gen = as_generator(rng)
     z = gen.standard_normal((rows, k.size)) + 1j * gen.standard_normal((rows, k.size))
     c = np.sqrt(phi * d_omega / 2.0) * z
     # Real coefficients at omega = 0 and (N even) at the Nyquist frequency.

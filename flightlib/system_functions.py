@@ -13,7 +13,7 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ._validation import as_array, as_scalar
+from ._validation import as_array, as_flag, as_scalar
 from .wind_models import ShapingFilter, _check_filter, as_altitudes
 
 __all__ = [
@@ -177,8 +177,7 @@ def euler_system_function(omega, t, a: float = 1.0, *, causal: bool = True) -> n
         raise ValueError("omega must be positive for the Euler system function")
     t = as_scalar(t, "t", positive=True)
     a = as_scalar(a, "a", positive=True)
-    if not isinstance(causal, (bool, np.bool_)):
-        raise TypeError(f"causal must be True or False, got {type(causal).__name__} {causal!r}")
+    causal = as_flag(causal, "causal")
     s = 1j * w
     if not causal:
         if a != 1.0:

@@ -87,7 +87,7 @@ import scipy.linalg
 import scipy.signal
 from scipy.special import gamma
 
-from flightlib._validation import as_array, as_choice, as_int, as_scalar
+from flightlib._validation import as_array, as_choice, as_flag, as_int, as_scalar
 
 __all__ = [
     "VON_KARMAN_A",
@@ -148,8 +148,7 @@ def _prepare(frequency, sigma, L, component, V, form, onesided):
     sigma = as_scalar(sigma, "sigma", nonnegative=True)
     ell = effective_scale(L, component, form)
     component = as_choice(component, "component", COMPONENTS)
-    if not isinstance(onesided, (bool, np.bool_)):
-        raise TypeError(f"onesided must be True or False, got {onesided!r}")
+    onesided = as_flag(onesided, "onesided")
     if onesided and np.any(f < 0):
         raise ValueError("frequency must be >= 0 when onesided=True (the one-sided spectrum "
                          "is defined for non-negative frequencies only)")

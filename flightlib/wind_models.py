@@ -30,8 +30,7 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 from scipy.signal import savgol_filter
 
-from ._validation import as_array, as_int, as_scalar
-from .random_processes import _generator
+from ._validation import as_array, as_flag, as_generator, as_int, as_scalar
 
 __all__ = [
     "ShapingFilter", "EnsembleStatistics", "truth_filter", "filter_covariance",
@@ -159,13 +158,6 @@ def truth_filter(n_knots: int = 81) -> ShapingFilter:
     return ShapingFilter(h, a0, a1, b0, b1)
 
 
-def _as_flag(value, name: str) -> bool:
-    """``value`` if it is True or False, else a TypeError naming ``name``."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise TypeError(f"{name} must be True or False, got {type(value).__name__} {value!r}")
-    return bool(value)
-
-
 def _check_filter(filt):
     if not isinstance(filt, ShapingFilter):
         raise TypeError(f"filt must be a ShapingFilter (the shaping filter), got "
@@ -261,7 +253,7 @@ def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False):
     """
     _check_filter(filt)
     h = as_altitudes(altitudes, min_size=2)
-    state = _as_flag(state, "state")
+    state = as_flag(state, "state")
     P = _state_covariance(filt, h)
     return P if state else P[:, 0, 0]
 
@@ -333,7 +325,7 @@ def simulate_profiles(filt: ShapingFilter, altitudes, n, rng=None) -> np.ndarray
     if not np.isclose(h[0], filt.altitudes[0]):
         raise ValueError(f"altitudes must start at the filter's first knot "
                          f"{filt.altitudes[0]} km (the white noise starts there), got {h[0]}")
-    rng = _generator(rng)
+    rng = as_generator(rng)
     Phi, Q = step_transitions(filt, h)
     # Cholesky of each 2x2 Q_k, written out so that a nearly singular Q_k stays finite.
     l11 = np.sqrt(np.maximum(Q[:, 0, 0], 0.0))
@@ -625,7 +617,7 @@ def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
     h = as_uniform_grid(altitudes, "altitudes", min_size=12)
     C = _as_covariance(covariance, h)
     L = as_scalar(window_km, "window_km", positive=True)
-    stable, iterate = _as_flag(stable, "stable"), _as_flag(iterate, "iterate")
+    stable, iterate = as_flag(stable, "stable"), as_flag(iterate, "iterate")
     m, dh = h.size, h[1] - h[0]
     w = max(int(round(L / dh)), 6)
     smooth = None if smooth_km is None else _odd(max(

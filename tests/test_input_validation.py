@@ -357,10 +357,17 @@ add(checks.read_ledger, dict(folder=Path(flightlib.__file__).parent),
     allow={"folder": {"str"}})  # a str is a path; "abc" is refused as a missing folder
 # The checker a chapter makes: a mismatch of computed and expected is an AssertionError by
 # design (a failed check), so those two take any value; label and tolerances are checked.
-add(checks.for_chapter("99-validation", record=False),
-    dict(label="eq. (1)", computed=1.0, expected=1.0, rtol=1e-9, atol=0.0),
-    text=("label",), nonnegative=("rtol", "atol"), unchecked=("computed", "expected"),
+# A source check names where the source prints its number (ref), a cross-check its route.
+_checker = checks.for_chapter("99-validation", record=False)
+add(_checker,
+    dict(label="a number", computed=1.0, expected=1.0, kind="source", ref="eq. (1)",
+         rtol=1e-9, atol=0.0),
+    text=("label", "ref"), nonnegative=("rtol", "atol"), unchecked=("computed", "expected"),
     id="checks.for_chapter.check")
+add(_checker,
+    dict(label="a number", computed=1.0, expected=1.0, kind="cross-check", route="closed form"),
+    text=("label", "route"), unchecked=("computed", "expected"),
+    id="checks.for_chapter.check (cross-check)")
 
 
 # ======================================================================================

@@ -2,9 +2,12 @@
 
 Every ``check(...)`` a chapter runs is recorded by ``flightlib.checks`` in
 ``build/ledger/<chapter>.json``. The ``{reproduction-ledger}`` directive turns those records
-into one table per chapter: the source item, the source's value, the computed value and whether
-the check passed. So that it sees every chapter's checks, the page holding it is read after all
-other documents (which the notebook executor runs as it reads them) and is re-read on every build.
+into one table per chapter: what is compared, the kind of check ("source": a number the source
+prints, with the equation, table or figure; "cross-check": two independent routes, with the
+route named), the expected and the computed value and whether the check passed, and a count of
+the checks per chapter and kind. So that it sees every chapter's checks, the page holding it is
+read after all other documents (which the notebook executor runs as it reads them) and is re-read
+on every build.
 """
 
 from __future__ import annotations
@@ -48,6 +51,7 @@ class ReproductionLedger(SphinxDirective):
         known = set(self.env.found_docs)
         lines: list[str] = []
         total = passed = 0
+        counts: dict[str, dict[str, int]] = {}
         for path in chapters:
             doc = f"chapters/{path.stem}"
             if doc not in known:
@@ -55,21 +59,32 @@ class ReproductionLedger(SphinxDirective):
             rows = json.loads(path.read_text())
             total += len(rows)
             passed += sum(r["passed"] for r in rows)
+            kinds = {kind: sum(r.get("kind", "unclassified") == kind for r in rows)
+                     for kind in ("source", "cross-check", "unclassified")}
+            counts[doc] = kinds
+            by_kind = ", ".join(f"{n} {kind}" for kind, n in kinds.items() if n)
             lines += ["", f"## {{doc}}`/{doc}`", "",
-                      f"{len(rows)} checks, {sum(r['passed'] for r in rows)} passed.", "",
-                      "| # | source item | source value | computed | max difference | "
-                      "tolerance | result |",
-                      "|---|---|---|---|---|---|---|"]
+                      f"{len(rows)} checks ({by_kind}), {sum(r['passed'] for r in rows)} "
+                      "passed.", "",
+                      "| # | compared | kind | source reference or independent route | "
+                      "expected | computed | max difference | tolerance | result |",
+                      "|---|---|---|---|---|---|---|---|---|"]
             for k, r in enumerate(rows, start=1):
                 tol = f"rtol {r['rtol']:g}" + (f", atol {r['atol']:g}" if r["atol"] else "")
                 label = r["label"].replace("|", "\\|")
                 dev = r.get("deviation")
                 dev = "-" if dev is None else f"{dev:.2g}"
-                lines.append(f"| {k} | {label} | {_short(r['expected'])} | "
+                reference = r.get("reference", "").replace("|", "\\|") or "-"
+                lines.append(f"| {k} | {label} | {r.get('kind', 'unclassified')} | {reference} | "
+                             f"{_short(r['expected'])} | "
                              f"{_short(r['computed'])} | {dev} | {tol} | "
                              f"{'passed' if r['passed'] else '**FAILED**'} |")
-        summary = nodes.paragraph(text=f"{total} checks recorded across {len(chapters)} "
-                                       f"chapter(s); {passed} passed, {total - passed} failed.")
+        n_source = sum(c["source"] for c in counts.values())
+        n_cross = sum(c["cross-check"] for c in counts.values())
+        summary = nodes.paragraph(text=f"{total} checks recorded across {len(counts)} "
+                                       f"chapter(s): {n_source} against a number the source "
+                                       f"prints, {n_cross} cross-checks between independent "
+                                       f"routes; {passed} passed, {total - passed} failed.")
         container = nodes.container(classes=["reproduction-ledger"])
         self.state.nested_parse(StringList(lines, source="reproduction-ledger"),
                                 self.content_offset, container)
