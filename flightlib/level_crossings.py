@@ -1,15 +1,19 @@
-"""Level crossings, peaks and failure probability of a stationary Gaussian process.
+"""Extremes of a stationary Gaussian process: level crossings, peaks, failure probability.
 
-Etkin, *Dynamics of Atmospheric Flight* (1972), sec. 2.6, eq. (2.6,41)-(2.6,54): Rice's
-up-crossing rate, the return period, the distribution of peaks, the probability of at least
-one "positive event" in a given time, and the characteristic correlation time that decides
-whether intervals are independent. ``count_upcrossings`` and ``count_peaks`` are the Monte
-Carlo counterparts used to check the formulas on simulated paths. Every function is also
-available from ``flightlib.random_processes``; this module only keeps that one under the
-project's 800-line limit. Arrays hold time along the last axis.
+The concept of this module is the *extreme-value* side of Etkin, *Dynamics of Atmospheric
+Flight* (1972), sec. 2.6, eq. (2.6,41)-(2.6,54): what a designer asks of a random response
+once its spectrum is known. How often is a level crossed (Rice's rate, (2.6,41)-(2.6,43)),
+how long between crossings (the return period, (2.6,44)), how high do the peaks go ((2.6,45)),
+how likely is at least one crossing, a "failure", in a given exposure ((2.6,46)-(2.6,52)),
+and are the intervals of that argument independent (the characteristic time, (2.6,53)-
+(2.6,54)). ``count_upcrossings`` and ``count_peaks`` count the same events on sampled paths,
+so that each formula can be checked against a simulation.
 
-Throughout, ``sigma`` is the rms of the process (2.6,26) and ``sigma_dot`` the rms of its
-slope, Etkin's sigma_1, from (2.6,39): ``random_processes.spectral_moments`` gives both.
+The statistics these formulas take as input (averages, correlation, spectra, densities and
+sample paths) are the concern of ``flightlib.random_processes``; this module only needs two
+numbers from them: ``sigma``, the rms of the process (2.6,26), and ``sigma_dot``, the rms of
+its slope (Etkin's sigma_1 of (2.6,36)-(2.6,39)), which ``random_processes.spectral_moments``
+returns. Arrays hold time along the last axis.
 """
 
 from __future__ import annotations
@@ -19,7 +23,7 @@ import math
 import numpy as np
 import scipy.integrate
 
-from flightlib._validation import as_array, as_choice, as_int, as_scalar
+from flightlib._validation import as_array, as_choice, as_increasing, as_int, as_scalar
 
 __all__ = [
     "crossing_rate",
@@ -62,6 +66,13 @@ def crossing_rate(level, sigma, sigma_dot, *, direction="up"):
     ndarray
         Crossings per second [1/s].
 
+    See Also
+    --------
+    return_period
+        its reciprocal (2.6,44).
+    count_upcrossings
+        the same events counted on sampled paths.
+
     Examples
     --------
     >>> round(float(crossing_rate(0.0, 1.0, 6.283185307179586)), 12)
@@ -91,6 +102,11 @@ def return_period(level, sigma, sigma_dot):
     -------
     ndarray
         r(v) [s].
+
+    See Also
+    --------
+    crossing_rate
+        its reciprocal, Rice's rate (2.6,43).
 
     Examples
     --------
@@ -122,6 +138,11 @@ def peak_distribution(level, sigma, sigma_dot):
     -------
     ndarray
         Peaks per second per unit of v [1/(s unit)].
+
+    See Also
+    --------
+    count_peaks
+        the peaks counted on sampled paths.
 
     Examples
     --------
@@ -159,6 +180,11 @@ def failure_probability(level, sigma, sigma_dot, duration, *, n_intervals=None):
     -------
     ndarray
         p(v, t1) [-].
+
+    See Also
+    --------
+    return_period
+        the r(v) that enters p = 1 - exp(-t1 / r).
 
     Examples
     --------
@@ -203,12 +229,12 @@ def characteristic_time(tau, rho):
     >>> round(characteristic_time(t, np.exp(-t / 2.0)), 6)
     2.0
     """
-    t = as_array(tau, "tau", ndim=1, min_size=2)
+    t = as_increasing(tau, "tau", nonnegative=True)
     r = as_array(rho, "rho", ndim=1, min_size=2)
     if r.shape != t.shape:
         raise ValueError(f"rho must have the shape of tau {t.shape}, got {r.shape}")
-    if t[0] != 0.0 or np.any(np.diff(t) <= 0):
-        raise ValueError("tau must start at 0 and increase")
+    if t[0] != 0.0:
+        raise ValueError(f"tau must start at 0, got tau[0] = {t[0]!r}")
     return float(scipy.integrate.trapezoid(r, t))
 
 
@@ -227,6 +253,11 @@ def count_upcrossings(x, level):
     -------
     int or ndarray of int
         Count per record.
+
+    See Also
+    --------
+    crossing_rate
+        the rate predicted from sigma and sigma_dot (2.6,43).
 
     Examples
     --------
@@ -253,6 +284,11 @@ def count_peaks(x, level=-math.inf):
     -------
     int or ndarray of int
         Count per record.
+
+    See Also
+    --------
+    peak_distribution
+        the distribution predicted for high levels (2.6,45).
 
     Examples
     --------

@@ -21,9 +21,10 @@ spatial (gusts), per rad/m             Omega in (-inf, inf)   V Phi(omega = V Om
 
 ``spectrum_function`` returns Etkin's form directly; ``phi_from_onesided_hz`` and
 ``onesided_hz_from_phi`` convert to and from what ``scipy.signal.welch`` returns. The gust
-spectra (Dryden, von Karman) live in ``flightlib.turbulence``, the level-crossing and
-failure formulas (2.6,41)-(2.6,54) in ``flightlib.level_crossings``; both are re-exported
-here, so that every function of Etkin sec. 2.6 is reachable from this module.
+spectra (Dryden, von Karman) are the concern of ``flightlib.turbulence``, and the extremes
+built on sigma and sigma_dot (level crossings, peaks, failure probability, (2.6,41)-(2.6,54))
+of ``flightlib.level_crossings``. ``ProcessRecord`` is the one record type of sampled signals
+in the library: ``gaussian_process`` here and ``turbulence.simulate_filter`` both return it.
 """
 
 from __future__ import annotations
@@ -46,17 +47,8 @@ from flightlib._validation import (
     as_int,
     as_scalar,
     as_square_matrix,
+    as_uniform_grid,
 )
-from flightlib.level_crossings import (
-    characteristic_time,
-    count_peaks,
-    count_upcrossings,
-    crossing_rate,
-    failure_probability,
-    peak_distribution,
-    return_period,
-)
-from flightlib.turbulence import dryden_spectrum, von_karman_spectrum
 
 __all__ = [
     "time_average",
@@ -80,17 +72,8 @@ __all__ = [
     "bivariate_normal_pdf",
     "two_time_pdf",
     "slope_joint_pdf",
-    "crossing_rate",
-    "return_period",
-    "peak_distribution",
-    "failure_probability",
-    "characteristic_time",
-    "count_upcrossings",
-    "count_peaks",
     "ProcessRecord",
     "gaussian_process",
-    "dryden_spectrum",
-    "von_karman_spectrum",
 ]
 
 TWO_PI = 2.0 * math.pi
@@ -111,6 +94,11 @@ def time_average(x):
     -------
     float or ndarray
         The mean over the record (a float for 1-D input, one value per row for 2-D).
+
+    See Also
+    --------
+    ensemble_average
+        the average across records at each instant (2.6,3).
 
     Examples
     --------
@@ -134,6 +122,11 @@ def ensemble_average(x):
     -------
     ndarray
         <u(t)> at each time, shape (n_times,).
+
+    See Also
+    --------
+    time_average
+        the average along each record (2.6,1)-(2.6,2).
 
     Examples
     --------
@@ -186,6 +179,11 @@ def autocorrelation(x, dt, max_lag, *, y=None, demean=True):
     Returns
     -------
     Correlation
+
+    See Also
+    --------
+    spectrum_function
+        its Fourier pair (2.6,9), estimated from the same samples.
 
     Examples
     --------
@@ -273,6 +271,13 @@ def spectrum_function(x, dt, *, y=None, nperseg=None, noverlap=None, window="han
     Spectrum
         ``omega`` [rad/s] ascending from -pi/dt, ``Phi`` [(unit)**2 per rad/s].
 
+    See Also
+    --------
+    autocorrelation
+        its Fourier pair (2.6,10), estimated from the same samples.
+    phi_from_onesided_hz
+        the same estimate from what scipy.signal.welch returns.
+
     Examples
     --------
     >>> import numpy as np
@@ -331,18 +336,21 @@ def phi_from_onesided_hz(f_hz, G):
     Spectrum
         ``omega`` = 2 pi f [rad/s], ``Phi`` [(unit)**2 per rad/s].
 
+    See Also
+    --------
+    onesided_hz_from_phi
+        the inverse conversion.
+
     Examples
     --------
     >>> s = phi_from_onesided_hz([1.0], [4.0 * 3.141592653589793])
     >>> float(s.omega[0]), float(s.Phi[0])
     (6.283185307179586, 1.0)
     """
-    f = as_array(f_hz, "f_hz")
+    f = as_array(f_hz, "f_hz", nonnegative=True)  # a one-sided spectrum: f >= 0
     g = as_array(G, "G")
     if g.shape != f.shape:
         raise ValueError(f"G must have the shape of f_hz {f.shape}, got {g.shape}")
-    if np.any(f < 0):
-        raise ValueError("f_hz must be >= 0 for a one-sided spectrum")
     return Spectrum(omega=TWO_PI * f, Phi=g / (4.0 * math.pi))
 
 
@@ -362,24 +370,32 @@ def onesided_hz_from_phi(omega, Phi):
     Spectrum
         ``omega`` holds f [Hz] here, ``Phi`` holds G [(unit)**2 per Hz].
 
+    See Also
+    --------
+    phi_from_onesided_hz
+        the inverse conversion.
+
     Examples
     --------
     >>> s = onesided_hz_from_phi([6.283185307179586], [1.0])
     >>> round(float(s.omega[0]), 12), round(float(s.Phi[0]), 6)
     (1.0, 12.566371)
     """
-    w = as_array(omega, "omega")
+    w = as_array(omega, "omega", nonnegative=True)  # a one-sided spectrum: omega >= 0
     p = as_array(Phi, "Phi")
     if p.shape != w.shape:
         raise ValueError(f"Phi must have the shape of omega {w.shape}, got {p.shape}")
-    if np.any(w < 0):
-        raise ValueError("omega must be >= 0 for a one-sided spectrum")
     return Spectrum(omega=w / TWO_PI, Phi=4.0 * math.pi * p)
 
 
 def exponential_correlation(tau, sigma, tau_c):
     """R(tau) = sigma**2 exp(-|tau| / tau_c) [(unit)**2]: the exponential-correlation process,
     at lags ``tau`` [s], rms ``sigma`` [unit], correlation time ``tau_c`` [s].
+
+    See Also
+    --------
+    exponential_spectrum
+        its Fourier pair (2.6,9).
 
     Examples
     --------
@@ -397,6 +413,11 @@ def exponential_spectrum(omega, sigma, tau_c):
     Phi(omega) = (sigma**2 tau_c / pi) / (1 + (omega tau_c)**2) [(unit)**2 s/rad], at
     ``omega`` [rad/s]. It falls as omega**-2, so the slope variance is infinite.
 
+    See Also
+    --------
+    exponential_correlation
+        its Fourier pair (2.6,10).
+
     Examples
     --------
     >>> round(float(exponential_spectrum(0.0, 1.0, 3.141592653589793)), 12)
@@ -413,6 +434,11 @@ def gaussian_correlation(tau, sigma, Omega):
     process with rms ``sigma`` [unit], bandwidth ``Omega`` [rad/s] and slope rms
     sigma_dot = Omega sigma, at lags ``tau`` [s].
 
+    See Also
+    --------
+    gaussian_spectrum
+        its Fourier pair (2.6,9).
+
     Examples
     --------
     >>> float(gaussian_correlation(0.0, 3.0, 2.0))
@@ -428,6 +454,11 @@ def gaussian_spectrum(omega, sigma, Omega):
     """Etkin spectrum of ``gaussian_correlation``, two-sided per rad/s:
     Phi(omega) = sigma**2 / (sqrt(2 pi) Omega) exp(-omega**2 / (2 Omega**2)), at ``omega``
     [rad/s].
+
+    See Also
+    --------
+    gaussian_correlation
+        its Fourier pair (2.6,10).
 
     Examples
     --------
@@ -533,15 +564,13 @@ def spectral_moments(spectrum, omega=None, *, omega_max=math.inf):
         Phi = as_array(spectrum, "spectrum", ndim=1, min_size=2)
         if omega is None:
             raise TypeError("omega must be given when spectrum is an array of samples")
-        w = as_array(omega, "omega", ndim=1, min_size=2)
+        w = as_uniform_grid(omega, "omega")
         if w.shape != Phi.shape:
             raise ValueError(f"omega must have the shape of spectrum {Phi.shape}, got "
                              f"{w.shape}")
-        dw = np.diff(w)
-        if np.any(dw <= 0) or np.ptp(dw) > 1e-6 * dw.mean():
-            raise ValueError("omega must be uniformly spaced and increasing")
-        m0 = float(np.sum(Phi) * dw.mean())
-        m2 = float(np.sum(w**2 * Phi) * dw.mean())
+        dw = float(np.mean(np.diff(w)))
+        m0 = float(np.sum(Phi) * dw)
+        m2 = float(np.sum(w**2 * Phi) * dw)
     if m0 < 0 or m2 < 0:
         raise ValueError("spectrum must be non-negative (its integrals are negative)")
     return SpectralMoments(sigma=math.sqrt(m0), sigma_dot=math.sqrt(m2))
@@ -564,6 +593,13 @@ def gaussian_pdf(v, sigma):
     -------
     ndarray
         f(v) [1/unit].
+
+    See Also
+    --------
+    gaussian_cdf
+        its integral (2.6,24a).
+    normal_pdf
+        the n-variable density (2.6,31).
 
     Examples
     --------
@@ -589,6 +625,11 @@ def gaussian_cdf(v, sigma):
     -------
     ndarray
         F(v) = (1 + erf(v / (sigma sqrt 2))) / 2 [-].
+
+    See Also
+    --------
+    gaussian_pdf
+        its derivative, the density (2.6,25).
 
     Examples
     --------
@@ -617,6 +658,13 @@ def normal_pdf(v, M):
     -------
     ndarray
         Densities, shape (...).
+
+    See Also
+    --------
+    bivariate_normal_pdf
+        the two-variable case (2.6,32), with the covariances as numbers.
+    gaussian_pdf
+        the one-variable case (2.6,25).
 
     Examples
     --------
@@ -667,6 +715,15 @@ def bivariate_normal_pdf(v1, v2, sigma1, sigma2, sigma12=0.0):
     ndarray
         f(v1, v2) [1/unit**2].
 
+    See Also
+    --------
+    normal_pdf
+        any number of variables, from the matrix of second moments (2.6,31).
+    two_time_pdf
+        the special case sigma1 = sigma2, sigma12 = R(tau) (2.6,33).
+    slope_joint_pdf
+        the special case of a value and its slope, sigma12 = 0 (2.6,36).
+
     Examples
     --------
     >>> round(float(bivariate_normal_pdf(0.0, 0.0, 1.0, 1.0)), 6)
@@ -704,6 +761,11 @@ def two_time_pdf(v1, v2, sigma, R):
     ndarray
         f(v1, v2; tau) [1/unit**2].
 
+    See Also
+    --------
+    bivariate_normal_pdf
+        the general two-variable density (2.6,32).
+
     Examples
     --------
     >>> round(float(two_time_pdf(0.0, 0.0, 1.0, 0.0)), 6)
@@ -738,6 +800,11 @@ def slope_joint_pdf(v, vdot, sigma, sigma_dot):
     ndarray
         f(v, vdot) [1/(unit**2/s)].
 
+    See Also
+    --------
+    bivariate_normal_pdf
+        the general two-variable density (2.6,32).
+
     Examples
     --------
     >>> round(float(slope_joint_pdf(0.0, 0.0, 1.0, 1.0)), 6)
@@ -757,7 +824,10 @@ def slope_joint_pdf(v, vdot, sigma, sigma_dot):
 # --------------------------------------------------------------------------------------
 @dataclass(frozen=True)
 class ProcessRecord:
-    """Sampled path(s) of a random process.
+    """Sampled path(s) of a random process: the library's one record type of sampled signals.
+
+    Returned by ``gaussian_process`` (synthesis from a spectrum) and by
+    ``flightlib.turbulence.simulate_filter`` (a shaping filter's output).
 
     Attributes
     ----------
@@ -799,6 +869,12 @@ def gaussian_process(spectrum: Callable, duration, dt, rng=None, *, n_paths=None
     -------
     ProcessRecord
 
+    See Also
+    --------
+    flightlib.turbulence.simulate_filter
+        exact samples of a shaping filter's output, for rational spectra; it returns the same
+        ProcessRecord.
+
     Examples
     --------
     >>> rec = gaussian_process(lambda w: gaussian_spectrum(w, 1.0, 2.0), 500.0, 0.05, rng=1)
@@ -815,10 +891,10 @@ def gaussian_process(spectrum: Callable, duration, dt, rng=None, *, n_paths=None
     rows = 1 if n_paths is None else as_int(n_paths, "n_paths", low=1)
     d_omega = TWO_PI / (N * dt)
     k = np.arange(N // 2 + 1)
-    phi = np.asarray(spectrum(k * d_omega), dtype=float)
-    if phi.shape != k.shape or not np.all(np.isfinite(phi)) or np.any(phi < 0):
-        raise ValueError("spectrum must return finite, non-negative values of the shape of "
-                         "its argument")
+    phi = as_array(spectrum(k * d_omega), "spectrum(omega)", nonnegative=True)
+    if phi.shape != k.shape:
+        raise ValueError(f"spectrum must return values of the shape of its argument {k.shape}, "
+                         f"got {phi.shape}")
     gen = as_generator(rng)
     z = gen.standard_normal((rows, k.size)) + 1j * gen.standard_normal((rows, k.size))
     c = np.sqrt(phi * d_omega / 2.0) * z

@@ -26,7 +26,15 @@ from math import factorial
 
 import numpy as np
 
-from ._validation import as_array, as_choice, as_int, as_polynomial, as_scalar, as_uniform_grid
+from ._validation import (
+    as_array,
+    as_choice,
+    as_increasing,
+    as_int,
+    as_polynomial,
+    as_scalar,
+    as_uniform_grid,
+)
 
 __all__ = [
     "FourierSeries",
@@ -112,6 +120,11 @@ def fourier_series_coefficients(x, t, n_max: int) -> FourierSeries:
     whole periods converges faster than any power of the step; for a record with jumps
     (a square wave) the error is first order in the step.
 
+    See Also
+    --------
+    fourier_transform
+        the limit T -> inf of (T/pi) C_n, by (2.3,13), is C = X/(2 pi).
+
     Examples
     --------
     >>> t = np.linspace(-np.pi, np.pi, 257)
@@ -134,9 +147,7 @@ def fourier_series_coefficients(x, t, n_max: int) -> FourierSeries:
 
 
 def _quadrature_kernel(x, t, freq, sign: float, x_name: str, t_name: str, f_name: str):
-    tt = as_array(t, t_name, ndim=1, min_size=2)
-    if np.any(np.diff(tt) <= 0):
-        raise ValueError(f"{t_name} must be strictly increasing")
+    tt = as_increasing(t, t_name)
     xx = as_array(x, x_name, complex_ok=True)
     if xx.shape[-1] != tt.size:
         raise ValueError(f"{x_name} must have len({t_name}) = {tt.size} samples along its last "
@@ -165,6 +176,14 @@ def fourier_transform(x, t, omega) -> np.ndarray:
         X(omega) [unit of x times s], by the trapezoidal rule. Accurate while the grid step
         resolves both the record and the period 2 pi/omega.
 
+    See Also
+    --------
+    inverse_fourier_transform
+        the inverse (2.3,6), with the 1/(2 pi).
+    laplace_transform
+        the one-sided transform (2.3,7); X(omega) = xbar(i omega) for signals that vanish for t
+        < 0.
+
     Examples
     --------
     >>> t = np.linspace(-40, 40, 8001)
@@ -191,6 +210,11 @@ def inverse_fourier_transform(X, omega, t) -> np.ndarray:
     -------
     ndarray of complex, shape (..., N)
         x(t); take ``.real`` when X is conjugate-symmetric (a real signal).
+
+    See Also
+    --------
+    fourier_transform
+        the forward transform (2.3,5).
 
     Examples
     --------
@@ -221,6 +245,11 @@ def laplace_transform(x, t, s) -> np.ndarray:
     Returns
     -------
     ndarray of complex, shape (..., M)
+
+    See Also
+    --------
+    fourier_transform
+        the two-sided transform on the imaginary axis (2.3,5).
 
     Examples
     --------
@@ -399,6 +428,11 @@ def partial_fractions(num, den) -> PartialFraction:
     -------
     PartialFraction
 
+    See Also
+    --------
+    heaviside_inverse
+        the time function built from these coefficients (2.5,6)-(2.5,7).
+
     Examples
     --------
     >>> pf = partial_fractions([1.0], [1.0, 1.0, 0.0, 0.0])    # 1/(s^2 (s + 1))
@@ -449,6 +483,13 @@ def heaviside_inverse(num, den, t) -> np.ndarray:
     ndarray, shape (N,)
         x(t), real.
 
+    See Also
+    --------
+    partial_fractions
+        the expansion coefficients themselves.
+    spring_mass_damper_step
+        the closed form (2.5,5) for one case of it.
+
     Examples
     --------
     >>> np.round(heaviside_inverse([1.0], [1.0, 1.0, 0.0, 0.0], [0.0, 1.0]), 6)  # t - 1 + e^-t
@@ -486,6 +527,11 @@ def final_value(num, den) -> float:
     ------
     ValueError
         If a pole of s xbar lies on the imaginary axis or in the right half plane.
+
+    See Also
+    --------
+    initial_value
+        the companion theorem (2.3,18), s -> inf.
 
     Examples
     --------
@@ -529,6 +575,11 @@ def initial_value(num, den) -> float:
     float
         0 when deg D - deg N >= 2, the ratio of leading coefficients when it is 1.
 
+    See Also
+    --------
+    final_value
+        the companion theorem (2.3,17), s -> 0, with its precondition.
+
     Examples
     --------
     >>> initial_value([1.0, 2.0], [1.0, 4.0, 3.0])    # (s + 2)/((s + 1)(s + 3))
@@ -567,6 +618,11 @@ def spring_mass_damper_step(zeta, omega_n, t) -> np.ndarray:
     -------
     ndarray
         x(t) [unit force per unit mass times s^2]; the static deflection is 1/omega_n^2.
+
+    See Also
+    --------
+    heaviside_inverse
+        the general route, for any proper rational transform.
 
     Examples
     --------

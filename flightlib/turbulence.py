@@ -79,7 +79,6 @@ von Karman (1948) for the spectrum form.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
 
 import control
 import numpy as np
@@ -87,7 +86,15 @@ import scipy.linalg
 import scipy.signal
 from scipy.special import gamma
 
-from flightlib._validation import as_array, as_choice, as_flag, as_int, as_scalar
+from flightlib._validation import (
+    as_array,
+    as_choice,
+    as_flag,
+    as_generator,
+    as_int,
+    as_scalar,
+)
+from flightlib.random_processes import ProcessRecord
 
 __all__ = [
     "VON_KARMAN_A",
@@ -101,7 +108,6 @@ __all__ = [
     "dryden_filter",
     "von_karman_filter",
     "filter_variance",
-    "FilterRecord",
     "simulate_filter",
 ]
 
@@ -144,14 +150,12 @@ def effective_scale(L, component: str = "w", form: str = "MIL-HDBK-1797") -> flo
 
 def _prepare(frequency, sigma, L, component, V, form, onesided):
     """Check the common arguments; return (Omega [rad/m], sigma, ell, component, jacobian)."""
-    f = as_array(frequency, "frequency")
+    onesided = as_flag(onesided, "onesided")
+    # the one-sided spectrum is defined for non-negative frequencies only
+    f = as_array(frequency, "frequency", nonnegative=onesided)
     sigma = as_scalar(sigma, "sigma", nonnegative=True)
     ell = effective_scale(L, component, form)
     component = as_choice(component, "component", COMPONENTS)
-    onesided = as_flag(onesided, "onesided")
-    if onesided and np.any(f < 0):
-        raise ValueError("frequency must be >= 0 when onesided=True (the one-sided spectrum "
-                         "is defined for non-negative frequencies only)")
     if V is None:
         Omega, per = np.abs(f), 1.0
     else:
@@ -196,6 +200,11 @@ def dryden_spectrum(frequency, sigma, L, *, component="w", V=None, form="MIL-HDB
     ndarray
         Spectrum [(m/s)**2 per rad/m] (``V`` None) or [(m/s)**2 per rad/s], shaped like
         ``frequency``.
+
+    See Also
+    --------
+    von_karman_spectrum
+        the non-rational form, Kolmogorov's -5/3 law at high frequency.
 
     Examples
     --------
@@ -252,6 +261,11 @@ def von_karman_spectrum(frequency, sigma, L, *, component="w", V=None, form="MIL
     -------
     ndarray
         Spectrum [(m/s)**2 per rad/m] (``V`` None) or [(m/s)**2 per rad/s].
+
+    See Also
+    --------
+    dryden_spectrum
+        the rational form, realised exactly by ``dryden_filter``.
 
     Examples
     --------
@@ -338,6 +352,11 @@ def dryden_filter(sigma, L, V, *, component="w", form="MIL-HDBK-1797", noise="MI
     control.TransferFunction
         From noise to gust velocity [m/s], in s [1/s].
 
+    See Also
+    --------
+    von_karman_filter
+        rational approximations of the von Karman spectrum.
+
     Examples
     --------
     >>> H = dryden_filter(2.0, 533.4, 100.0, component="u")
@@ -394,6 +413,11 @@ def von_karman_filter(sigma, L, V, *, component="w", form="MIL-HDBK-1797", noise
     Returns
     -------
     control.TransferFunction
+
+    See Also
+    --------
+    dryden_filter
+        the exact filters of the Dryden spectra.
 
     Examples
     --------
@@ -455,6 +479,12 @@ def filter_variance(system, *, noise="MIL") -> float:
     float
         Output variance [(output unit)**2].
 
+    See Also
+    --------
+    flightlib.wind_models.filter_variance
+        the variance of the nonstationary wind shaping filter, an array over altitude (a
+        different model, not this stationary Lyapunov solution).
+
     Examples
     --------
     >>> import control
@@ -472,22 +502,6 @@ def _psd_factor(M):
     singular M, e.g. a noise entering one state only, is fine)."""
     vals, vecs = np.linalg.eigh(0.5 * (M + M.T))
     return vecs * np.sqrt(np.clip(vals, 0.0, None))
-
-
-@dataclass(frozen=True)
-class FilterRecord:
-    """A sampled output record of a shaping filter.
-
-    Attributes
-    ----------
-    t : ndarray
-        Sample times [s], shape (n,).
-    y : ndarray
-        Output samples, shape (n,) or (n_records, n): time along the last axis.
-    """
-
-    t: np.ndarray
-    y: np.ndarray
 
 
 def simulate_filter(system, duration, dt, rng=None, *, noise="MIL", n_records=None):
@@ -517,12 +531,19 @@ def simulate_filter(system, duration, dt, rng=None, *, noise="MIL", n_records=No
 
     Returns
     -------
-    FilterRecord
+    flightlib.random_processes.ProcessRecord
+        ``t`` [s] and the output samples ``x``, shape (n,) or (n_records, n): the record type
+        ``random_processes.gaussian_process`` returns too.
+
+    See Also
+    --------
+    flightlib.random_processes.gaussian_process : sample paths straight from a spectrum (by
+        FFT synthesis), for spectra that no finite filter realises (von Karman).
 
     Examples
     --------
     >>> rec = simulate_filter(dryden_filter(1.0, 300.0, 100.0), 60.0, 0.01, rng=1)
-    >>> rec.y.shape
+    >>> rec.x.shape
     (6001,)
     """
     A, B, C = _state_space(system, "system")
@@ -546,12 +567,7 @@ def simulate_filter(system, duration, dt, rng=None, *, noise="MIL", n_records=No
     P = scipy.linalg.solve_continuous_lyapunov(A, -q * B @ B.T)
     Lq = _psd_factor(Qd)
     Lp = _psd_factor(P)
-    try:
-        gen = np.random.default_rng(rng)
-    except (TypeError, ValueError) as exc:
-        kind = ValueError if isinstance(exc, ValueError) else TypeError
-        raise kind(f"rng must be None, a non-negative int seed or a numpy.random.Generator, "
-                   f"got {type(rng).__name__} {rng!r:.60}") from exc
+    gen = as_generator(rng)
     x0 = gen.standard_normal((rows, n)) @ Lp.T        # stationary start, x0 ~ N(0, P)
     # w[k] = Lq e[k]; the last e never reaches the output (b[0] = 0 below), it only keeps
     # the arrays the same length.
@@ -570,4 +586,4 @@ def simulate_filter(system, duration, dt, rng=None, *, noise="MIL", n_records=No
         g = scipy.signal.lfilter(b[0], a, impulse)[1:]  # g[k] = C Ad^k e_j
         y += x0[:, [j]] * g[None, :]
     t = dt * np.arange(n_samples)
-    return FilterRecord(t=t, y=y[0] if n_records is None else y)
+    return ProcessRecord(t=t, x=y[0] if n_records is None else y)

@@ -123,7 +123,7 @@ def add(func, valid, *, id=None, **facts):
 #: returns, which users read but do not build (their methods with arguments have entries).
 RESULT_TYPES = {
     tr.FourierSeries, tr.PartialFraction, rp.Correlation, rp.Spectrum, rp.SpectralMoments,
-    rp.ProcessRecord, tb.FilterRecord, modes.Mode, modes.ModeShape,
+    rp.ProcessRecord, modes.Mode, modes.ModeShape,
     mode_sensitivity.EigenvalueSensitivity, mode_sensitivity.RootSweep, checks.Check,
     adm.FrequencyResponse, ls.Eigensystem, ls.ModalProperties, ls.ChainFactors,
     wm.EnsembleStatistics, wm.Synthesis, ad.MonteCarloVariance, pr.BladeState,
@@ -179,7 +179,7 @@ add(_fractions.real_terms, dict(t=np.linspace(0.0, 1.0, 5), tol=1e-9), ndim={"t"
 
 
 # ======================================================================================
-# flightlib.random_processes (its re-exports are covered by their own modules' entries)
+# flightlib.random_processes
 # ======================================================================================
 _k = np.arange(64)
 _x = np.sin(0.3 * _k) + 0.5 * np.cos(1.1 * _k)

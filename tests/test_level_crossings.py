@@ -26,7 +26,6 @@ def test_rice_rate_return_period_and_reexport():
     np.testing.assert_allclose(lc.return_period(v, s, s1) * rate, 1.0, rtol=1e-14)
     # r(0) sigma1 / sigma = 2 pi exactly.
     assert float(lc.return_period(0.0, s, s1)) * s1 / s == pytest.approx(2 * np.pi, rel=1e-15)
-    assert rp.crossing_rate is lc.crossing_rate
 
 
 def test_fig_2_11_return_period_reaches_1000_at_3_72_sigma():
@@ -174,3 +173,15 @@ def test_bad_inputs_name_the_argument():
         lc.characteristic_time([1.0, 2.0], [1.0, 0.5])
     with pytest.raises(ValueError, match="x"):
         lc.count_upcrossings([0.0, np.inf], 0.5)
+
+
+def test_one_concept_per_module_no_reexports():
+    # The extremes live in level_crossings, the gust spectra in turbulence; random_processes
+    # neither re-exports them nor names them in its __all__.
+    from flightlib import turbulence as tb
+    for name in lc.__all__ + ["dryden_spectrum", "von_karman_spectrum"]:
+        assert not hasattr(rp, name), name
+    # One record type for sampled signals: the shaping filter returns what gaussian_process does.
+    rec = tb.simulate_filter(tb.dryden_filter(1.0, 300.0, 100.0), 1.0, 0.1, rng=0)
+    assert type(rec) is rp.ProcessRecord
+    assert not hasattr(tb, "FilterRecord")

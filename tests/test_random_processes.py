@@ -152,7 +152,7 @@ def test_welch_estimate_of_a_simulated_gust_record_is_within_its_confidence_band
     sigma, L, V, dt, seg, K = 1.5, 300.0, 120.0, 0.1, 1024, 64
     H = tb.dryden_filter(sigma, L, V, component="w")
     rec = tb.simulate_filter(H, (seg * K - 1) * dt, dt, rng=2024)
-    f, G = scipy.signal.welch(rec.y, fs=1 / dt, window="hann", nperseg=seg, noverlap=0)
+    f, G = scipy.signal.welch(rec.x, fs=1 / dt, window="hann", nperseg=seg, noverlap=0)
     est = rp.phi_from_onesided_hz(f, G)
     band = (est.omega > 0.3) & (est.omega < 5.0)  # away from leakage (low) and aliasing
     truth = tb.dryden_spectrum(est.omega[band], sigma, L, V=V, component="w")

@@ -169,13 +169,13 @@ def test_simulated_dryden_records_have_the_analytic_autocorrelation():
         H = tb.dryden_filter(sigma, ell, speed, component=comp, form="MIL-F-8785C",
                              noise="unit")
         rec = tb.simulate_filter(H, 8 * dt, dt, rng=7, n_records=n, noise="unit")
-        assert rec.y.shape == (n, 9)
-        est = np.mean(rec.y[:, [0]] * rec.y[:, lags], axis=0) / sigma**2
+        assert rec.x.shape == (n, 9)
+        est = np.mean(rec.x[:, [0]] * rec.x[:, lags], axis=0) / sigma**2
         # Ensemble estimate over n independent records: the standard error of the mean of
         # y0 yk / sigma^2 is at most sqrt((1 + rho^2) / n) <= sqrt(2/n); allow 4 of them.
         np.testing.assert_allclose(est, R, atol=4 * math.sqrt(2 / n))
         # Stationary from the first sample: the variance at t = 0 and at the end agree.
-        v = rec.y.var(axis=0) / sigma**2
+        v = rec.x.var(axis=0) / sigma**2
         np.testing.assert_allclose(v[[0, -1]], 1.0, atol=4 * math.sqrt(2 / n))
 
 
@@ -183,8 +183,8 @@ def test_simulate_filter_is_seeded_and_shaped():
     H = tb.dryden_filter(1.0, 300.0, 100.0)
     a = tb.simulate_filter(H, 10.0, 0.1, rng=3)
     b = tb.simulate_filter(H, 10.0, 0.1, rng=3)
-    np.testing.assert_array_equal(a.y, b.y)
-    assert a.y.shape == a.t.shape == (101,)
+    np.testing.assert_array_equal(a.x, b.x)
+    assert a.x.shape == a.t.shape == (101,)
     assert a.t[-1] == pytest.approx(10.0)
 
 
