@@ -1,8 +1,9 @@
 """Benchmark of chapter 2: chapter execution, the crossing explorer's update, library calls.
 
-Prints medians and ratios to the targets of issue 3 (chapter under 20 s, explorer update under
-100 ms); never asserts speed (DESIGN.md: performance is measured, not tested). The machine is
-shared, so the load average is printed with the figures.
+Prints medians and ratios to the project's targets (chapter under 20 s in a fresh kernel,
+explorer update under 100 ms); never asserts speed (performance is measured, not tested). The
+machine may be shared, so the load average is printed with the figures. The library calls timed
+are those of the random_processes, level_crossings and turbulence modules the chapter uses.
 """
 
 from __future__ import annotations
@@ -21,6 +22,7 @@ EXPLORER_TARGET_MS = 100.0
 def main(*, chapter: bool = False) -> None:
     import numpy as np
 
+    from flightlib import level_crossings as lc
     from flightlib import random_processes as rp
     from flightlib import turbulence as tb
     from flightlib.explorers.random_processes import CrossingExplorer
@@ -54,6 +56,9 @@ def main(*, chapter: bool = False) -> None:
     print(f"simulate_filter (Dryden w, 10**5 samples): "
           f"{median_ms(lambda: tb.simulate_filter(H, 5000.0, 0.05, rng=0, noise='unit'), 5):.1f}"
           " ms")
+    paths = rp.gaussian_process(spec, 2000.0, 0.05, rng=1, n_paths=40).x
+    print(f"count_upcrossings (40 paths of 40000 samples): "
+          f"{median_ms(lambda: lc.count_upcrossings(paths, 1.0), 10):.1f} ms")
     omega = np.logspace(-3, 2, 10**5)
     print(f"von_karman_spectrum at 10**5 frequencies: "
           f"{median_ms(lambda: tb.von_karman_spectrum(omega, 2.0, 266.7, V=150.0), 20):.2f} ms")

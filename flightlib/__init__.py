@@ -3,9 +3,9 @@
 One module per concept of the sources (see ``../shared/DESIGN.md``):
 
 ``transforms``        Fourier series, integral and transform; Laplace transform (Etkin 2.3-2.5)
-``random_processes``  averages, correlation, spectra, densities, sample paths (Etkin 2.6);
-                      re-exports ``level_crossings`` (Rice's rate, peaks, failure
-                      probability) and ``turbulence`` (Dryden and von Karman gust spectra)
+``random_processes``  averages, correlation, spectra, densities, sample paths (Etkin 2.6),
+                      with ``level_crossings`` (Rice's rate, peaks, failure probability) and
+                      ``turbulence`` (Dryden and von Karman gust spectra, shaping filters)
 ``linear_systems``    state, transfer matrix, eigenvectors, modes, random input (Etkin ch. 3),
                       with ``routh`` (stability test functions) and ``admittances``
                       (first- and second-order responses, frequency response)
