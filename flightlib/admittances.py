@@ -187,10 +187,7 @@ def second_order_indicial(t, zeta, omega_n) -> np.ndarray:
 
 
 def _omega(omega) -> np.ndarray:
-    w = as_array(omega, "omega")
-    if np.any(w < 0):
-        raise ValueError("omega must be zero or positive [rad/s]")
-    return w
+    return as_array(omega, "omega", nonnegative=True)   # [rad/s]
 
 
 def first_order_frequency_response(omega, T) -> FrequencyResponse:

@@ -1,9 +1,11 @@
 """Aircraft data sets for the modes chapter, each with its source and its reliability.
 
-SI units throughout. Every set says where its numbers come from. Nothing here was looked up
-while this module was written (no network access): the Boeing 747 numbers are the
-published ones as the author of this module knows them, and their trustworthiness rests on
-the cross-checks listed below, which the tests run.
+SI units throughout. Every set says where its numbers come from.
+
+Provenance of the Boeing 747 numbers: they were typed from memory of Etkin & Reid and of
+Heffley & Jewell (below), without access to the tables, and could not be verified against
+either source here. The tests below check the recollections for consistency with one
+another, not against the printed tables.
 
 Boeing 747, Mach 0.8 at 40,000 ft (12,192 m), cruise
 ----------------------------------------------------
@@ -11,14 +13,19 @@ Source: B. Etkin and L. D. Reid, *Dynamics of Flight: Stability and Control*, 3r
 (Wiley, 1996), the jet-transport example of ch. 6 (Table 6.1, longitudinal dimensional
 derivatives; Table 6.5, lateral ones) and the data of Appendix E, which Etkin & Reid take
 from Heffley & Jewell, *Aircraft Handling Qualities Data*, NASA CR-2144 (1972). The table
-numbers are given from memory and may be off by one; the values are cross-checked:
+numbers, like the values, are recalled and may be off. What the tests check, and against
+what (every item on both sides is a recollection of the same book):
 
-* the dimensional derivatives equal the nondimensional ones (also Etkin & Reid, ch. 6)
-  times the dynamic-pressure factors to 3-4 figures (`tests/test_aircraft.py`);
-* the longitudinal matrix built from them agrees with Etkin & Reid's printed system matrix
-  to 0.15 % element by element;
-* its eigenvalues agree with the published -0.3719 +/- 0.8875i (short period) and
-  -0.003289 +/- 0.0672i (phugoid) to 0.1 %.
+* the recalled dimensional derivatives against the recalled nondimensional ones times the
+  dynamic-pressure factors, to 3-4 figures (`tests/test_aircraft.py`);
+* the matrix built from the dimensional derivatives against the recalled 4-figure system
+  matrix `B747_PRINTED_LONGITUDINAL_A`, to 0.15 % element by element;
+* its eigenvalues against the recalled roots -0.3719 +/- 0.8875i (short period) and
+  -0.003289 +/- 0.0672i (phugoid), to 0.1 %.
+
+The only comparison with a number printed in a source at hand is the modes chapter's: the
+747 phugoid reproduces McLean's printed DELTA phugoid (3.9) and his short period (3.10) to
+0.3 %, at the same flight condition.
 
 Lateral: I trust Etkin & Reid's published roots only to two significant figures (roll
 subsidence -0.56, spiral -0.0073, Dutch roll -0.033 +/- 0.95i), and the tests assert no more.
@@ -290,9 +297,10 @@ def third_oscillatory_example(M_w: float = 0.0048) -> LongitudinalDerivatives:
 
     X_u = -0.02, X_w = 0.05, Z_u = -0.2, Z_w = -0.5 [1/s], M_u = 0.002, M_w [1/(m s)],
     M_q = -2.0 [1/s], U0 = 100 m/s (project notes D.5). As M_w rises from negative values the
-    short period turns real near M_w = -0.0056, the phugoid near 0.0043; at about 0.0047 a
-    short-period and a phugoid real root merge into the third oscillatory pair; at
-    M_w* = M_u Z_w/Z_u = 0.005 a real root turns positive. Illustrative, not a real aircraft.
+    short period turns real, then the phugoid, then a short-period and a phugoid real root
+    merge into the third oscillatory pair (`mode_sensitivity.root_coalescences` finds the
+    three values; the modes chapter prints them); at M_w* = M_u Z_w/Z_u = 0.005 a real root
+    turns positive. Illustrative, not a real aircraft.
 
     Examples
     --------

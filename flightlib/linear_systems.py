@@ -31,7 +31,14 @@ from math import log, pi
 import numpy as np
 import scipy.linalg
 
-from ._validation import as_array, as_choice, as_polynomial, as_scalar, as_square_matrix
+from ._validation import (
+    as_array,
+    as_choice,
+    as_increasing,
+    as_polynomial,
+    as_scalar,
+    as_square_matrix,
+)
 
 __all__ = [
     "state_space",
@@ -101,6 +108,11 @@ def state_space(A, C, *, output=None, feedthrough=None):
     Returns
     -------
     control.StateSpace
+
+    See Also
+    --------
+    flightlib.modes.state_space : an aircraft's longitudinal or lateral system built from a
+        table of stability derivatives, with named states, inputs and outputs.
 
     Examples
     --------
@@ -476,6 +488,11 @@ def autonomous_solution(A, y0, t, *, method: str = "modes") -> np.ndarray:
     ndarray, shape (n, N)
         Real when A and y0 are real.
 
+    See Also
+    --------
+    flightlib.modes.free_response : the same motion on a uniform grid, by the modal sum with
+        a transition-matrix fallback for (nearly) defective A.
+
     Examples
     --------
     >>> y = autonomous_solution([[-1.0]], [2.0], [0.0, 1.0])
@@ -792,9 +809,7 @@ def spectral_mean_square(omega, Phi) -> np.ndarray:
     >>> float(spectral_mean_square(w, np.ones(11)))   # 2 * 1
     2.0
     """
-    w = as_array(omega, "omega", ndim=1, min_size=2)
-    if np.any(np.diff(w) <= 0):
-        raise ValueError("omega must be strictly increasing")
+    w = as_increasing(omega, "omega")
     P = as_array(Phi, "Phi", complex_ok=True)
     if P.shape[-1] != w.size:
         raise ValueError(f"Phi must have {w.size} samples along its last axis, got {P.shape}")
@@ -840,9 +855,7 @@ def white_noise_covariance(A, C, Phi0) -> np.ndarray:
         W = W.reshape(1, 1)
     if W.shape != (r, r):
         raise ValueError(f"Phi0 must have shape {(r, r)}, got {W.shape}")
-    if np.any(np.diag(W) < 0):
-        raise ValueError(f"Phi0 must have a non-negative diagonal (auto-spectrum levels), "
-                         f"got {np.diag(W).tolist()}")
+    as_array(np.diag(W), "the diagonal of Phi0 (auto-spectrum levels)", nonnegative=True)
     if np.max(np.linalg.eigvals(Am).real) >= 0:
         raise ValueError("A must be stable (all eigenvalues with negative real part) for a "
                          "stationary response")

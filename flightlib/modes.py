@@ -26,7 +26,7 @@ from dataclasses import dataclass
 import numpy as np
 import scipy.linalg
 
-from ._validation import _show, as_array, as_choice, as_int, as_scalar, as_square_matrix
+from ._validation import as_array, as_choice, as_int, as_scalar, as_square_matrix, as_uniform_grid
 
 __all__ = [
     "G",
@@ -38,6 +38,7 @@ __all__ = [
     "longitudinal_input_matrix",
     "lateral_matrix",
     "lateral_input_matrix",
+    "state_matrix",
     "stability_quartic",
     "longitudinal_quartic",
     "damping_and_frequency",
@@ -293,13 +294,31 @@ def _need_set(d):
     return d
 
 
-def _matrix(derivatives):
-    if isinstance(derivatives, LongitudinalDerivatives):
-        return longitudinal_matrix(derivatives)
-    if isinstance(derivatives, LateralDerivatives):
-        return lateral_matrix(derivatives)
-    raise TypeError("derivatives must be a LongitudinalDerivatives or LateralDerivatives, "
-                    f"got {type(derivatives).__name__}")
+def state_matrix(derivatives) -> np.ndarray:
+    """The state matrix A of either derivative set: (3.1) for longitudinal, (3.3) for lateral.
+
+    Parameters
+    ----------
+    derivatives : LongitudinalDerivatives or LateralDerivatives
+
+    Returns
+    -------
+    ndarray, shape (4, 4)
+
+    See Also
+    --------
+    longitudinal_matrix, lateral_matrix : the two cases.
+
+    Examples
+    --------
+    >>> d = LateralDerivatives(-0.1, -5.0, -1.0, 0.3, 1.0, -0.05, -0.2, U0=100.0)
+    >>> bool(np.array_equal(state_matrix(d), lateral_matrix(d)))
+    True
+    """
+    d = _need_set(derivatives)
+    if isinstance(d, LongitudinalDerivatives):
+        return longitudinal_matrix(d)
+    return lateral_matrix(d)
 
 
 # --------------------------------------------------------------------------------------
@@ -630,9 +649,9 @@ def mode_shape(A, eigenvalue, *, normalise_to=3, states=None, scale=None) -> Mod
     i = int(np.argmin(np.abs(lam - target)))
     v = vec[:, i].astype(complex)
     if scale is not None:
-        s = as_array(scale, "scale", ndim=1)
-        if s.size != n or np.any(s <= 0):
-            raise ValueError(f"scale must hold {n} positive values, got {_show(s.tolist())}")
+        s = as_array(scale, "scale", ndim=1, positive=True)
+        if s.size != n:
+            raise ValueError(f"scale must hold {n} positive values, got {s.size}")
         v = v / s
     if abs(v[ref]) < 1e-12 * np.max(np.abs(v)):
         raise ValueError(f"normalise_to: state {names[ref]!r} does not take part in this mode")
@@ -744,14 +763,17 @@ def free_response(A, x0, t) -> np.ndarray:
     -------
     ndarray, shape (n, len(t))
 
+    See Also
+    --------
+    flightlib.linear_systems.autonomous_solution : the same motion on any time grid, by
+        Etkin's three routes (sum of modes, expm, eigenbasis).
+
     Examples
     --------
     >>> x = free_response([[-1.0]], [1.0], np.linspace(0, 1, 3))
     >>> bool(np.allclose(x[0], np.exp(-np.linspace(0, 1, 3))))
     True
     """
-    from ._validation import as_uniform_grid
-
     A = as_square_matrix(A, "A")
     x = as_array(x0, "x0", ndim=1)
     if x.size != A.shape[0]:
@@ -781,6 +803,15 @@ def state_space(derivatives):
     Longitudinal: outputs are the states plus ``a_z`` = w' - U0 q, the normal acceleration at
     the c.g. [m/s^2, positive down] (McLean's output equation for exercises 2.3-2.4).
     Lateral: outputs are the states.
+
+    Parameters
+    ----------
+    derivatives : LongitudinalDerivatives or LateralDerivatives
+
+    See Also
+    --------
+    flightlib.linear_systems.state_space : the same kind of object from Etkin's matrices
+        (A, C) of any system, with an output matrix of the caller's choice.
 
     Examples
     --------

@@ -297,6 +297,7 @@ for _f in (modes.lateral_matrix, modes.lateral_input_matrix,
            modes.roll_subsidence_approximation, modes.dutch_roll_approximation):
     add(_f, dict(derivatives=_dlat))
 add(modes.state_space, dict(derivatives=_dlon))
+add(modes.state_matrix, dict(derivatives=_dlat))
 _Alon = modes.longitudinal_matrix(_dlon)
 _Alat = modes.lateral_matrix(_dlat)
 add(modes.stability_quartic, dict(A=_Alon), ndim={"A": (2,)}, square=("A",))
@@ -334,6 +335,9 @@ add(mode_sensitivity.root_sweep,
 add(mode_sensitivity.stability_boundary,
     dict(derivatives=aircraft.third_oscillatory_example(), name="M_w", low=0.0048,
          high=0.006))
+add(mode_sensitivity.root_coalescences,
+    dict(derivatives=aircraft.third_oscillatory_example(), name="M_w",
+         values=np.linspace(0.004, 0.0048, 5)), ndim={"values": (1,)})
 
 
 # ======================================================================================

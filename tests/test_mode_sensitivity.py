@@ -66,3 +66,29 @@ def test_root_sweep_is_continuous():
     sweep = MS.root_sweep(CONV, "M_q", np.linspace(-3.0, -1.0, 50))
     steps = np.abs(np.diff(sweep.roots, axis=0))
     assert steps.max() < 0.1  # each root moves little per step when tracked
+
+
+def test_root_coalescences_are_double_roots_where_the_pair_count_changes():
+    # the constructed aft-c.g. set: short period turns real, phugoid turns real, then a
+    # short-period and a phugoid real root merge into the third oscillatory pair
+    third = CONV.replace(M_w=0.0048)
+    found = MS.root_coalescences(third, "M_w", np.linspace(-0.05, 0.0055, 600))
+    assert found.size == 3
+
+    def pairs(v):
+        lam = np.linalg.eigvals(M.longitudinal_matrix(third.replace(M_w=v)))
+        return int(np.sum(lam.imag > 1e-9))
+
+    assert [pairs(v - 1e-6) for v in found] == [2, 1, 0]
+    assert [pairs(v + 1e-6) for v in found] == [1, 0, 1]
+    for v in found:   # a double root: the two nearest eigenvalues coincide to sqrt(eps)
+        lam = np.sort(np.linalg.eigvals(M.longitudinal_matrix(third.replace(M_w=v))).real)
+        assert np.min(np.diff(lam)) < 1e-5 * np.max(np.abs(lam))
+
+
+def test_state_matrix_dispatches_and_refuses_other_types():
+    lat = M.LateralDerivatives(-0.1, -5.0, -1.0, 0.3, 1.0, -0.05, -0.2, U0=100.0)
+    np.testing.assert_array_equal(M.state_matrix(CONV), M.longitudinal_matrix(CONV))
+    np.testing.assert_array_equal(M.state_matrix(lat), M.lateral_matrix(lat))
+    with pytest.raises(TypeError, match="derivatives"):
+        M.state_matrix({"X_u": 1.0})

@@ -1,5 +1,5 @@
 """Chapter 3 explorer: one second-order system seen five ways (s-plane, impulse, step, Bode,
-Nyquist), and two schematic figures of the chapter (the example system and its blocks)."""
+Nyquist)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from ..linear_systems import modal_properties
 from ..plotting import label, mark_unstable_region
 from . import Control, Explorer
 
-__all__ = ["SecondOrderExplorer", "draw_example_system", "draw_block_diagram"]
+__all__ = ["SecondOrderExplorer"]
 
 
 class SecondOrderExplorer(Explorer):
@@ -151,107 +151,3 @@ class SecondOrderExplorer(Explorer):
             kind = "two real roots" if r["zeta"] > 1 else "double root (critical)"
             text = "λ = " + ", ".join(f"{z.real:.3g}" for z in np.sort(p.real)) + f"\n{kind}"
         self.info.set_text(text)
-
-
-# --------------------------------------------------------------------------------------
-# Chapter figures (schematics, no data)
-# --------------------------------------------------------------------------------------
-def _spring(ax, x0, x1, y, n=6, amp=0.08, **kw):
-    xs = np.linspace(x0, x1, 2 * n + 3)
-    ys = np.full(xs.size, y)
-    ys[2:-2:2] += amp
-    ys[3:-2:2] -= amp
-    return ax.plot(xs, ys, color="k", lw=1, **kw)[0]
-
-
-def draw_example_system(ax):
-    """A stand-in for Etkin's Fig. 3.1: masses m1, m2 and a rigid bar m3 (coordinates x3, x4
-    of its two ends) joined by springs k1-k5 and a damper c, forces f1 and f2, and a
-    transducer T whose voltage e is proportional to x2 - x1. Returns the axes."""
-    from matplotlib.patches import Rectangle
-
-    ax.set_xlim(-0.2, 10.2)
-    ax.set_ylim(-1.6, 1.9)
-    ax.set_axis_off()
-    ax.fill_between([-0.2, 0.0], -1.3, 1.3, color="0.8", hatch="///")
-    ax.fill_between([10.0, 10.2], -1.3, 1.3, color="0.8", hatch="///")
-    boxes = {"m1": (1.6, 0.0), "m2": (4.4, 0.0)}
-    for name, (x, y) in boxes.items():
-        ax.add_patch(Rectangle((x, y - 0.45), 1.0, 0.9, fc="#dbe9f6", ec="k"))
-        ax.text(x + 0.5, y, f"${name[0]}_{name[1]}$", ha="center", va="center")
-    ax.add_patch(Rectangle((7.2, -1.2), 0.35, 2.4, fc="#f6e3db", ec="k"))  # the bar m3
-    ax.text(7.37, 1.4, "$m_3$ (bar)", ha="center")
-    _spring(ax, 0.0, 1.6, 0.0)
-    ax.text(0.8, 0.25, "$k_1$", ha="center")
-    ax.plot([7.55, 8.55], [0.45, 0.45], "k", lw=1)  # damper c, top of the bar to the base
-    ax.add_patch(Rectangle((8.55, 0.33), 0.5, 0.24, fc="w", ec="k"))
-    ax.plot([8.85, 10.0], [0.45, 0.45], "k", lw=1)
-    ax.text(8.8, 0.1, "$c$", ha="center")
-    _spring(ax, 2.6, 4.4, 0.0)
-    ax.text(3.5, 0.25, "$k_2$", ha="center")
-    _spring(ax, 5.4, 7.2, 0.0)
-    ax.plot([5.4, 7.2], [0.0, 0.0], alpha=0)
-    ax.text(6.3, 0.25, "$k_3$", ha="center")
-    _spring(ax, 7.55, 10.0, 0.9)
-    _spring(ax, 7.55, 10.0, -0.9)
-    ax.text(8.8, 1.15, "$k_4$", ha="center")
-    ax.text(8.8, -1.35, "$k_5$", ha="center")
-    for x, name in ((2.1, "f_1"), (4.9, "f_2")):
-        ax.annotate(f"${name}$", (x, 0.45), (x, 1.35), ha="center",
-                    arrowprops={"arrowstyle": "->"})
-    ax.plot([2.1, 2.1, 4.9, 4.9], [-0.45, -1.0, -1.0, -0.45], "C2", lw=1.2)
-    ax.text(3.5, -1.3, "transducer T: $e = \\kappa (x_2 - x_1)$", ha="center", color="C2")
-    for x, y, name in ((1.75, 1.65, "x_1"), (4.55, 1.65, "x_2"), (6.85, 0.9, "x_3"),
-                       (6.85, -0.9, "x_4")):
-        ax.text(x, y, f"${name}\\rightarrow$", ha="center", va="center", fontsize=9,
-                color="0.3")
-    return ax
-
-
-def draw_block_diagram(ax):
-    """Fig. 3.2 in miniature: (a) f1, f2 -> S -> e; (b) the subsystems of the example with
-    the spring forces s_i and damper force d passed between them. Returns the axes."""
-    from matplotlib.patches import FancyBboxPatch
-
-    ax.set_xlim(0, 12)
-    ax.set_ylim(-0.3, 5.2)
-    ax.set_axis_off()
-
-    def block(x, y, text, w=1.6, h=0.8):
-        ax.add_patch(FancyBboxPatch((x - w / 2, y - h / 2), w, h, boxstyle="round,pad=0.05",
-                                    fc="#eef3e2", ec="k"))
-        ax.text(x, y, text, ha="center", va="center", fontsize=10)
-
-    def arrow(x0, y0, x1, y1, text="", dy=0.18):
-        ax.annotate("", (x1, y1), (x0, y0), arrowprops={"arrowstyle": "->", "lw": 1})
-        if text:
-            ax.text((x0 + x1) / 2, (y0 + y1) / 2 + dy, text, ha="center", fontsize=9)
-
-    ax.text(0.1, 4.8, "(a)", fontsize=10)
-    block(6.0, 4.4, "S")
-    arrow(3.6, 4.6, 5.2, 4.6, "$f_1$")
-    arrow(3.6, 4.2, 5.2, 4.2, "$f_2$", dy=-0.35)
-    arrow(6.8, 4.4, 8.4, 4.4, "$e$")
-    ax.text(0.1, 2.9, "(b)", fontsize=10)
-    xs = {"S1": 2.0, "S2": 5.0, "S3": 8.0, "T": 10.8}
-    for name, x in xs.items():
-        block(x, 1.6, {"S1": "$S_1$: $m_1$", "S2": "$S_2$: $m_2$", "S3": "$S_3$: bar",
-                       "T": "T"}[name])
-    arrow(2.0, 3.0, 2.0, 2.0)
-    arrow(5.0, 3.0, 5.0, 2.0)
-    ax.text(2.25, 2.7, "$f_1$", fontsize=9)
-    ax.text(5.25, 2.7, "$f_2$", fontsize=9)
-    arrow(2.8, 1.8, 4.2, 1.8, "$s_2$")
-    arrow(4.2, 1.4, 2.8, 1.4, "$-s_2$", dy=-0.4)
-    arrow(5.8, 1.8, 7.2, 1.8, "$s_3$")
-    arrow(7.2, 1.4, 5.8, 1.4, "$-s_3$", dy=-0.4)
-    ax.annotate("", (10.0, 1.9), (2.0, 2.0), arrowprops={
-        "arrowstyle": "->", "connectionstyle": "arc3,rad=-0.25", "lw": 0.8, "color": "C2"})
-    ax.annotate("", (10.0, 1.3), (5.0, 1.2), arrowprops={
-        "arrowstyle": "->", "connectionstyle": "arc3,rad=0.3", "lw": 0.8, "color": "C2"})
-    ax.text(6.5, 0.05, "$x_1$, $x_2$ to the transducer", color="C2", ha="center", fontsize=9)
-    arrow(11.6, 1.6, 12.0, 1.6)
-    ax.text(11.8, 2.0, "$e$", ha="center")
-    ax.text(2.0, 0.55, "$s_1$: base", ha="center", fontsize=8)
-    ax.text(8.0, 0.55, "$s_4$, $s_5$, $d$: base", ha="center", fontsize=8)
-    return ax
