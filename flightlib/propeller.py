@@ -33,20 +33,22 @@ from dataclasses import dataclass, field
 import numpy as np
 from scipy.special import jv
 
-from ._validation import as_array, as_choice, as_flag, as_int, as_scalar
-from .variable_systems import sears
+from ._validation import as_array, as_choice, as_flag, as_increasing, as_int, as_scalar
+from .aerodynamics import sears
+from .turbulence import TURBULENCE_MODELS, dryden_spectrum, energy_spectrum, von_karman_spectrum
 
 __all__ = [
     "OUTPUTS", "INPUTS", "blade_sum", "Propeller", "generic_three_blade", "BladeState",
     "blade_state",
     "perturbation_matrix", "azimuth_harmonics", "steady_loads", "TransferLines",
     "propeller_transfer_lines", "simulate_gust_response", "lines_from_simulation",
-    "point_lines", "transform_T", "energy_spectrum", "LoadSpectrum", "load_spectrum",
+    "point_lines", "transform_T", "LoadSpectrum", "load_spectrum", "point_load_spectrum",
+    "disk_load_spectrum",
 ]
 
 OUTPUTS = ("X", "Y", "Z", "L", "M", "N")
 INPUTS = ("u", "v", "w")
-SEARS_MODES = ("none", "modulus", "complex")
+SEARS_MODES = ("none", "modulus", "per-line")
 
 
 def blade_sum(p, blades) -> np.ndarray:
@@ -61,7 +63,7 @@ def blade_sum(p, blades) -> np.ndarray:
     [3, 0, 0, 3, 3, 0]
     """
     B = as_int(blades, "blades", low=1)
-    p = np.asarray(as_array(p, "p"))
+    p = as_array(p, "p")
     if np.any(p != np.round(p)):
         raise ValueError("p must hold integers")
     return np.where(np.round(p).astype(int) % B == 0, B, 0)
@@ -101,9 +103,16 @@ class Propeller:
         Thrust-axis angle of attack [rad], |alpha_T| <= 60 deg.
     tip_speed : float
         Omega R [m/s]; used only to turn gust intensities in m/s into Omega R units.
-    sears : {"modulus", "none", "complex"}
-        Unsteady factor on the lift part of the perturbations: |S(k_r)| (default, keeps the
-        system real), none (quasi-static), or the complex S(k_r), k_r = sigma / (2 V_0).
+    sears : {"modulus", "none", "per-line"}
+        Unsteady factor on the lift part (the a-terms) of the perturbations. ``"modulus"``
+        (default): |S(k_r)| at one cycle per revolution, k_r = sigma / (2 V_0), on every line
+        alike, Barlow's "Sears function factor based on the rotational speed" (abstract).
+        ``"none"``: quasi-static sections. ``"per-line"``: the complex S at each line's own
+        reduced frequency, k = (f_eff + n) sigma / (2 V_0) for the Bessel term n (the frequency
+        at which the blade element meets that part of the gust); it keeps H(-f) = H*(f)
+        because S(-k) = conj S(k), and is applied in the frequency domain only
+        (`propeller_transfer_lines`, `point_lines`, `point_load_spectrum`), so
+        `perturbation_matrix` and `simulate_gust_response` are quasi-static in this mode.
     n_radial : int
         Gauss-Legendre nodes over [eta_hub, 1].
     """
@@ -127,15 +136,14 @@ class Propeller:
         set_ = object.__setattr__
         set_(self, "blades", as_int(self.blades, "blades", low=1))
         set_(self, "radius", as_scalar(self.radius, "radius", positive=True))
-        eta = _table(self.eta, "eta")
-        if np.any(np.diff(eta) <= 0) or eta[0] <= 0 or abs(eta[-1] - 1.0) > 1e-12:
+        eta = _table(as_increasing(self.eta, "eta", positive=True), "eta")
+        if abs(eta[-1] - 1.0) > 1e-12:
             raise ValueError(f"eta must increase from a hub cut-off > 0 to 1, got {eta.tolist()}")
-        chord, twist = _table(self.chord, "chord"), _table(self.twist, "twist")
+        chord = _table(as_array(self.chord, "chord", positive=True), "chord")
+        twist = _table(self.twist, "twist")
         for name, arr in (("chord", chord), ("twist", twist)):
             if arr.shape != eta.shape:
                 raise ValueError(f"{name} must have the shape of eta {eta.shape}, got {arr.shape}")
-        if np.any(chord <= 0):
-            raise ValueError("chord must be positive at every station")
         if np.any(np.abs(twist) >= np.pi / 2):
             raise ValueError("twist must lie within (-pi/2, pi/2) rad")
         set_(self, "eta", eta)
@@ -229,9 +237,12 @@ def _element_forces(a, cd, sigma, beta, lam, nu):
 def blade_state(prop: Propeller) -> BladeState:
     """Solve blade-element / simple momentum theory for the induced axial inflow u_i.
 
-    Each annulus satisfies B X'(lambda_0) = 4 pi eta lambda_0 (lambda_0 - lambda cos alpha_T)
-    (thrust = momentum flux, no swirl, no tip loss, inflow uniform in azimuth as in Ribner's
-    treatment; the source's Ribner-based reference flow, Fig. 8a, is not given numerically).
+    Each annulus satisfies Glauert's momentum relation
+    B X'(lambda_0) = 4 pi eta u_i [lambda_0^2 + (lambda sin alpha_T)^2]^(1/2), with
+    u_i = lambda_0 - lambda cos alpha_T: thrust = mass flux through the annulus (axial and
+    edgewise parts of the resultant velocity) times twice the induced velocity; no swirl, no
+    tip loss, inflow uniform in azimuth as in Ribner's treatment (the source's reference flow,
+    Fig. 8a, is not given numerically). In axial flight it is simple momentum theory.
     Solved per station by bisection on [lambda_a / 2, lambda_a + 1].
 
     Examples
@@ -244,11 +255,12 @@ def blade_state(prop: Propeller) -> BladeState:
     sigma = np.interp(eta, prop.eta, prop.chord)
     beta = np.interp(eta, prop.eta, prop.twist)
     lam_a = prop.advance_ratio * math.cos(prop.alpha_T)
+    lam_e2 = (prop.advance_ratio * math.sin(prop.alpha_T)) ** 2        # edgewise, squared
     B, a, cd = prop.blades, prop.lift_slope, prop.drag
 
     def g(l0):
-        return B * _element_forces(a, cd, sigma, beta, l0, eta)[0] - 4 * np.pi * eta * l0 * (
-            l0 - lam_a)
+        return B * _element_forces(a, cd, sigma, beta, l0, eta)[0] - 4 * np.pi * eta * (
+            l0 - lam_a) * np.sqrt(l0**2 + lam_e2)
 
     if "state" in prop._cache:
         return prop._cache["state"]
@@ -272,10 +284,11 @@ def blade_state(prop: Propeller) -> BladeState:
 
 
 def _sears_factor(prop, sigma, V0):
-    if prop.sears == "none":
+    """The factor on the lift part of the time-domain kernel: |S(k_r)| for "modulus", else 1
+    (the "per-line" factor is applied line by line in the frequency domain)."""
+    if prop.sears != "modulus":
         return np.ones_like(V0)
-    S = sears(sigma / (2.0 * V0))
-    return np.abs(S) if prop.sears == "modulus" else S
+    return np.abs(sears(sigma / (2.0 * V0)))
 
 
 def transform_T(alpha_T) -> np.ndarray:
@@ -286,7 +299,7 @@ def transform_T(alpha_T) -> np.ndarray:
 
 
 def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
-                        state: BladeState | None = None) -> np.ndarray:
+                        state: BladeState | None = None, part: str = "total") -> np.ndarray:
     """The 6x3 perturbation derivative matrix per unit span, Barlow eqs. (35)-(55) and (58).
 
     With lambda = lambda_0 - u and nu = nu_0 + v sin(theta) - w cos(theta) (Fig. 8b), the
@@ -301,8 +314,9 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     * X'_v, X'_w = sin(theta) X_nu, -cos(theta) X_nu,
       X_nu = (sigma/2)[a(lambda nu + alpha(lambda^2 + 2 nu^2)) - c_D lambda nu] / V_0
 
-    (all at the reference flow, nu_0 = eta + lambda cos(theta) sin(alpha_T), eq. (33)). The
-    Sears factor multiplies the a-terms. ``frame="wind"`` right-multiplies by T(alpha_T),
+    (all at the reference flow, nu_0 = eta + lambda cos(theta) sin(alpha_T), eq. (33)). With
+    ``sears="modulus"`` the factor |S(k_r)| multiplies the a-terms; with "none" and
+    "per-line" the kernel is quasi-static. ``frame="wind"`` right-multiplies by T(alpha_T),
     eq. (58), so the inputs are the gust components on the flight frame o'x'y'z'.
 
     Parameters
@@ -313,6 +327,8 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     frame : {"wind", "hub"}
     state : BladeState, optional
         Reuse a solved reference flow.
+    part : {"total", "lift", "drag"}
+        The whole kernel, its lift part (the a-terms) or its drag part (the c_D-terms).
 
     Returns
     -------
@@ -329,6 +345,7 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     _check_state(state)
     th = np.atleast_1d(as_array(theta, "theta", ndim=(0, 1)))
     which = as_choice(frame, "frame", ("wind", "hub"))
+    part = as_choice(part, "part", ("total", "lift", "drag"))
     st = blade_state(prop) if state is None else state
     eta = st.eta[:, None]
     sig, beta, lam = st.sigma[:, None], st.beta[:, None], st.lam0[:, None]
@@ -337,8 +354,8 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     nu = eta + prop.advance_ratio * math.sin(prop.alpha_T) * c if prop.alpha_T else eta
     V0 = np.hypot(lam, nu)
     al = beta - np.arctan2(lam, nu)
-    a = prop.lift_slope * _sears_factor(prop, sig, V0)
-    cd = prop.drag
+    a = prop.lift_slope * _sears_factor(prop, sig, V0) * (part != "drag")
+    cd = prop.drag * (part != "lift")
     half = 0.5 * sig / V0
     Fu = half * (a * (lam * nu - 2 * al * lam**2 - al * nu**2) - cd * lam * nu)
     Fn = half * (a * (lam**2 + al * lam * nu) + cd * (lam**2 + 2 * nu**2))
@@ -352,12 +369,13 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     return h
 
 
-def azimuth_harmonics(prop: Propeller, *, n_theta: int = 64, state=None):
+def azimuth_harmonics(prop: Propeller, *, n_theta: int = 64, state=None, part: str = "total"):
     """Fourier coefficients h^l(eta) of the wind-frame kernel in azimuth, Barlow eq. (63).
 
     ``h'(eta, theta) = sum_l h^l(eta) exp(-j l theta)``, from an FFT on ``n_theta`` azimuths
     (exact for alpha_T = 0, where only |l| <= 2 occur). Harmonics below 1e-15 of the largest
-    are dropped.
+    are dropped. ``part`` selects the whole kernel or its lift or drag part
+    (`perturbation_matrix`).
 
     Returns
     -------
@@ -374,7 +392,7 @@ def azimuth_harmonics(prop: Propeller, *, n_theta: int = 64, state=None):
     _check_state(state)
     n = as_int(n_theta, "n_theta", low=8)
     theta = 2 * np.pi * np.arange(n) / n
-    h = perturbation_matrix(prop, theta, state=state)
+    h = perturbation_matrix(prop, theta, state=state, part=part)
     coef = np.fft.ifft(h, axis=-1)                                  # (1/N) sum h e^{+j l theta}
     l = np.rint(np.fft.fftfreq(n, 1.0 / n)).astype(int)
     size = np.abs(coef).max(axis=(0, 1, 2))
@@ -477,9 +495,19 @@ def propeller_transfer_lines(prop: Propeller, wavenumber, f_i=0.0, *, p_max=None
     harmonics : tuple, optional
         Precomputed ``azimuth_harmonics(prop, n_theta=...)``.
 
+    With ``sears="per-line"`` the lift part of h^l in the term n is multiplied by
+    S((f_eff + n) sigma / 2 V_0), the Sears function at the frequency at which the element
+    meets that part of the gust (V_0 the azimuth-mean section speed); the drag part is
+    quasi-static.
+
     Returns
     -------
     TransferLines
+
+    See Also
+    --------
+    simulate_gust_response, lines_from_simulation : the same lines by a time-domain sweep.
+    point_lines : the limit k_a -> 0.
 
     Examples
     --------
@@ -490,7 +518,13 @@ def propeller_transfer_lines(prop: Propeller, wavenumber, f_i=0.0, *, p_max=None
     k, k_a, theta_k = _wave(prop, wavenumber)
     f_i = as_scalar(f_i, "f_i")
     n_theta = as_int(n_theta, "n_theta", low=8)
-    if harmonics is None:
+    per_line = prop.sears == "per-line"
+    if per_line and harmonics is not None:
+        raise ValueError("harmonics must be None with sears='per-line' (the lift and drag "
+                         "parts are needed separately)")
+    if per_line:
+        l, h_lift, h = _split_harmonics(prop, n_theta)
+    elif harmonics is None:
         l, h = azimuth_harmonics(prop, n_theta=n_theta)
     else:
         if not isinstance(harmonics, tuple) or len(harmonics) != 2:
@@ -512,8 +546,11 @@ def propeller_transfer_lines(prop: Propeller, wavenumber, f_i=0.0, *, p_max=None
     n = p[:, None] + l[None, :]                                           # (n_p, n_l)
     J = jv(n[..., None], 2 * np.pi * k_a * eta[None, None, :])            # (n_p, n_l, n_eta)
     G = (1j ** (n % 4))[..., None] * np.exp(-1j * n * theta_k)[..., None] * J * wq
-    A = B * np.einsum("rjlq,plq->rjp", h, G)
     f_eff = 2 * np.pi * k[0] * prop.advance_ratio + f_i
+    A = B * np.einsum("rjlq,plq->rjp", h, G)
+    if per_line:         # the element meets the Bessel term n at the frequency f_eff + n
+        S = sears(_reduced_frequency(prop, f_eff + n))                      # (n_p, n_l, n_eta)
+        A = A + B * np.einsum("rjlq,plq->rjp", h_lift, G * S)
     return TransferLines(p, f_eff + p, A, float(f_eff), float(k_a), float(theta_k))
 
 
@@ -540,6 +577,10 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
     -------
     ndarray of complex, shape (6, 3, n_t)
         Loads per unit gust amplitude in each input component, time along the last axis.
+
+    See Also
+    --------
+    propeller_transfer_lines : the series route to the same loads.
 
     Examples
     --------
@@ -591,13 +632,42 @@ def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: in
     return np.rint(np.fft.fftfreq(n, 1.0 / n)).astype(int), np.fft.fft(z, axis=-1) / n
 
 
-def point_lines(prop: Propeller, *, n_theta: int = 64):
+def _split_harmonics(prop, n_theta=64):
+    """Azimuth harmonics of the quasi-static kernel's lift and drag parts on one set of l."""
+    l, h_lift = azimuth_harmonics(prop, n_theta=n_theta, part="lift")
+    l_d, h_drag = azimuth_harmonics(prop, n_theta=n_theta, part="drag")
+    index = {int(x): i for i, x in enumerate(l)}
+    drag = np.zeros_like(h_lift)
+    for i, x in enumerate(l_d):                # the drag part's harmonics are among the lift's
+        if int(x) in index:
+            drag[:, :, index[int(x)]] = h_drag[:, :, i]
+    return l, h_lift, drag
+
+
+def _reduced_frequency(prop, f_local):
+    """k = f sigma / (2 V_0) at the radial nodes for local frequencies f [shaft orders];
+    V_0 = (lambda_0^2 + eta^2)^(1/2), the azimuth-mean section speed (exact for alpha_T = 0)."""
+    st = blade_state(prop)
+    return np.asarray(f_local)[..., None] * st.sigma / (2.0 * np.hypot(st.lam0, st.eta))
+
+
+def point_lines(prop: Propeller, *, n_theta: int = 64, f_eff=0.0):
     """Point approximation (Barlow §7.2.4, lost; here rebuilt): gust uniform over the disk.
 
     With k_a -> 0 only the n = 0 Bessel term survives, so A_p = B integral h^(-p)(eta) d eta
     for p a multiple of B. For alpha_T = 0 and B >= 3 only p = 0 remains and the propeller is
     a constant 6x3 matrix (X_u, Y_v = Z_w, L_u, M_v = N_w and their signs); for B = 2 the
-    l = +-2 harmonics add lines at p = +-2.
+    l = +-2 harmonics add lines at p = +-2. With ``sears="per-line"`` the blade element meets
+    the uniform gust at its own frequency f_eff, so the lift part is multiplied by
+    S(f_eff sigma / 2 V_0) station by station; at f_eff = 0 that is the quasi-static matrix.
+
+    Parameters
+    ----------
+    prop : Propeller
+    n_theta : int
+        Azimuth samples for the harmonics.
+    f_eff : float
+        Effective input frequency [shaft orders]; used by ``sears="per-line"`` only.
 
     Returns
     -------
@@ -605,17 +675,39 @@ def point_lines(prop: Propeller, *, n_theta: int = 64):
     A : ndarray, shape (6, 3, n_p)
         Real when the kernel is real.
 
+    See Also
+    --------
+    propeller_transfer_lines : the lines for any wave vector (the point approximation is its
+        k_a -> 0 limit).
+
     Examples
     --------
     >>> p, A = point_lines(generic_three_blade())
     >>> p.tolist()
     [0]
     """
-    l, h = azimuth_harmonics(_check_propeller(prop), n_theta=n_theta)
-    wq = prop.nodes[1]
-    p = np.array(sorted({-x for x in l.tolist() if x % prop.blades == 0}), dtype=int)
-    A = np.stack([prop.blades * h[:, :, list(l).index(-q)] @ wq for q in p], axis=-1)
+    _check_propeller(prop)
+    n_theta = as_int(n_theta, "n_theta", low=8)
+    f_eff = as_scalar(f_eff, "f_eff")
+    p, A = _point_amplitudes(prop, np.array([f_eff]), n_theta)
+    A = A[..., 0]
     return p, (A.real if np.all(np.abs(A.imag) <= 1e-14 * np.abs(A).max()) else A)
+
+
+def _point_amplitudes(prop, f_eff, n_theta=64):
+    """p and A_p(f_eff) of the point approximation, shape (6, 3, n_p, n_f)."""
+    wq = prop.nodes[1]
+    if prop.sears == "per-line":
+        l, h_lift, h_drag = _split_harmonics(prop, n_theta)
+        S = sears(_reduced_frequency(prop, f_eff))                      # (n_f, n_eta)
+    else:
+        l, h_drag = azimuth_harmonics(prop, n_theta=n_theta)
+        h_lift, S = np.zeros_like(h_drag), np.zeros((f_eff.size, wq.size))
+    p = np.array(sorted({-x for x in l.tolist() if x % prop.blades == 0}), dtype=int)
+    cols = [list(l).index(-q) for q in p]
+    A = prop.blades * (np.einsum("rjpq,q->rjp", h_drag[:, :, cols], wq)[..., None]
+                       + np.einsum("rjpq,fq,q->rjpf", h_lift[:, :, cols], S, wq))
+    return p, A
 
 
 # ---------------------------------------------------------------- turbulence (extension) -----
@@ -623,68 +715,11 @@ def point_lines(prop: Propeller, *, n_theta: int = 64):
 # module: the 3-D spectrum tensor of isotropic turbulence is built from the chapter-2 gust
 # spectra (flightlib.turbulence), never from a copy of their formulas.
 
-TURBULENCE_MODELS = ("von-karman", "dryden")
-
-
-def _one_dimensional(model, component):
-    from . import turbulence
-
-    fn = turbulence.von_karman_spectrum if model == "von-karman" else turbulence.dryden_spectrum
-
-    def spectrum(Omega, sigma, L):
-        # MIL-F-8785C with one L for u, v, w is the isotropic pair (ell the same for all three)
-        return fn(Omega, sigma, L, component=component, form="MIL-F-8785C")
-
-    return spectrum
-
-
-def energy_spectrum(k, sigma, L, *, model: str = "von-karman") -> np.ndarray:
-    """Energy spectrum E(k) of isotropic turbulence from the chapter-2 longitudinal spectrum.
-
-    For isotropic turbulence the two-sided longitudinal spectrum Phi_u(Omega) fixes E through
-    ``E(k) = k^3 d/dk[(1/k) dPhi_u/dk] = k^2 Phi_u'' - k Phi_u'`` (Batchelor's relation), here
-    by five-point differences of `flightlib.turbulence` (relative step 1e-2). Below
-    k L = 0.02, where the differences lose digits, the exact small-k law E ~ k^4 of both models
-    is continued from k L = 0.02.
-
-    Parameters
-    ----------
-    k : array_like
-        Wave-number magnitude [rad/m], >= 0.
-    sigma : float
-        Rms of each velocity component [m/s].
-    L : float
-        Longitudinal scale L_u [m] (the ell of the u spectrum; L_v = L_w = L_u / 2 physically).
-    model : {"von-karman", "dryden"}
-
-    Returns
-    -------
-    ndarray
-        E(k) [m^3/s^2], with integral over (0, inf) = (3/2) sigma^2; the spectrum tensor is
-        Phi_ij(k) = E(k) / (4 pi k^2) (delta_ij - k_i k_j / k^2), per (rad/m)^3.
-
-    Examples
-    --------
-    >>> from scipy.integrate import quad
-    >>> area = quad(lambda k: energy_spectrum(k, 1.0, 10.0), 0, np.inf, limit=200)[0]
-    >>> round(area, 4)
-    1.5
-    """
-    kk = as_array(k, "k")
-    if np.any(kk < 0):
-        raise ValueError("k must be >= 0 (a wave-number magnitude)")
-    sigma = as_scalar(sigma, "sigma", nonnegative=True)
-    L = as_scalar(L, "L", positive=True)
-    model = as_choice(model, "model", TURBULENCE_MODELS)
-    phi = _one_dimensional(model, "u")
-    k0 = 0.02 / L
-    x = np.maximum(kk, k0)
-    h = 1e-2 * x
-    f = [phi(x + j * h, sigma, L) for j in (-2, -1, 0, 1, 2)]
-    d1 = (f[0] - 8 * f[1] + 8 * f[3] - f[4]) / (12 * h)
-    d2 = (-f[0] + 16 * f[1] - 30 * f[2] + 16 * f[3] - f[4]) / (12 * h**2)
-    E = x**2 * d2 - x * d1
-    return np.where(kk < k0, E * (kk / k0) ** 4, E)
+def _one_dimensional(model, component, Omega, sigma, L):
+    """Two-sided 1-D spectrum per rad/length at spatial frequency Omega (MIL-F-8785C with one
+    L for u, v, w: the isotropic set)."""
+    fn = von_karman_spectrum if model == "von-karman" else dryden_spectrum
+    return fn(Omega, sigma, L, component=component, form="MIL-F-8785C")
 
 
 @dataclass(frozen=True)
@@ -744,8 +779,90 @@ def _bessel_table(n_max, z):
                        -1, 0)
 
 
-def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman",
-                  point: bool = False, p_max=None) -> LoadSpectrum:
+def _spectrum_inputs(prop, f, sigma, scale, model):
+    _check_propeller(prop)
+    ff = np.atleast_1d(as_array(f, "f", ndim=(0, 1)))
+    sig = as_scalar(sigma, "sigma", nonnegative=True) / prop.tip_speed
+    ell = as_scalar(scale, "scale", positive=True) / prop.radius
+    model = as_choice(model, "model", TURBULENCE_MODELS)
+    if prop.advance_ratio <= 0:
+        raise ValueError("advance_ratio must be > 0 for spectra (the propeller sweeps the frozen "
+                         "field with its forward speed)")
+    return ff, sig, ell, model, float(steady_loads(prop)[0])
+
+
+def point_load_spectrum(prop: Propeller, f, *, sigma, scale,
+                        model: str = "von-karman") -> LoadSpectrum:
+    """Time-averaged PSDs of the six loads in the point approximation (gust uniform over disk).
+
+    **An extension of the source** (Barlow's Part IV is missing). Each line p of `point_lines`
+    sees the one-dimensional spectra of u, v, w along the flight path at the wave number
+    k_x = (f - p) / (2 pi lambda) [cycles/R]:
+    ``S_r(f) = sum_p sum_i |A_p[r, i](f - p)|^2 Phi_ii(Omega) / lambda``, Omega = (f - p) /
+    lambda [rad/R] (the two-sided 1-D spectra of `flightlib.turbulence`, per rad/R; df =
+    lambda dOmega). The variance is sigma^2 sum |A_p|^2 when A does not depend on frequency,
+    else the f-integral by Gauss-Legendre on geometric panels out to 1e6 / ell.
+
+    Parameters
+    ----------
+    prop : Propeller
+        advance_ratio > 0; any alpha_T and Sears mode.
+    f : array_like
+        Output frequencies [shaft orders].
+    sigma : float
+        Rms gust velocity of each component [m/s] (isotropic).
+    scale : float
+        Longitudinal scale L_u [m].
+    model : {"von-karman", "dryden"}
+
+    Returns
+    -------
+    LoadSpectrum
+
+    See Also
+    --------
+    disk_load_spectrum : the full model, with the gust's variation over the disk.
+    load_spectrum : chooses between the two.
+
+    Examples
+    --------
+    >>> S = point_load_spectrum(generic_three_blade(), [0.0, 3.0], sigma=2.0, scale=300.0)
+    >>> bool(S.psd[2, 0] > S.psd[2, 1])     # point approximation: no blade-frequency peak
+    True
+    """
+    ff, sig, ell, model, thrust = _spectrum_inputs(prop, f, sigma, scale, model)
+    lam = prop.advance_ratio
+
+    def spectra(fe):                                   # (6, n_f) summed over lines, per f_eff
+        p, A = _point_amplitudes(prop, fe.ravel())
+        A2 = np.abs(A) ** 2                                                # (6, 3, n_p, n)
+        return p, A2
+
+    p, A2 = spectra(np.zeros(1))
+    psd = np.zeros((6, ff.size))
+    for i, q in enumerate(p):
+        fe = ff - q
+        A2f = spectra(fe)[1][:, :, i] if prop.sears == "per-line" else A2[:, :, i]
+        Om = fe / lam                                                      # rad per R
+        psd += (A2f[:, 0] * _one_dimensional(model, "u", Om, sig, ell)
+                + (A2f[:, 1] + A2f[:, 2]) * _one_dimensional(model, "w", Om, sig, ell)) / lam
+    if prop.sears != "per-line":
+        var = sig**2 * A2[..., 0].sum(axis=(1, 2))
+    else:                                  # integral over f_eff of every line's spectrum
+        x, w = _geometric_nodes(1e-6 * lam / ell, 1e6 * lam / ell, 48)
+        fe = np.concatenate([-x[::-1], x])
+        wf = np.concatenate([w[::-1], w])
+        A2f = spectra(fe)[1]                                               # (6, 3, n_p, n)
+        Om = fe / lam
+        phi_u = _one_dimensional(model, "u", Om, sig, ell)
+        phi_w = _one_dimensional(model, "w", Om, sig, ell)
+        var = np.einsum("rpn,n->r", A2f[:, 0] * phi_u + (A2f[:, 1] + A2f[:, 2]) * phi_w,
+                        wf) / lam
+    return LoadSpectrum(ff, psd, var, thrust, sig, True)
+
+
+def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman",
+                       p_max=None) -> LoadSpectrum:
     """Time-averaged PSDs of (X, Y, Z, L, M, N) for a propeller in frozen isotropic turbulence.
 
     **An extension of the source** (Barlow's Part IV is missing). For homogeneous frozen
@@ -755,15 +872,12 @@ def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman"
     fixes k_x = (f - p) / (2 pi lambda); the (k_y, k_z) plane is integrated in polar form,
     the angle exactly on a uniform grid and k_a by Gauss-Legendre on geometric panels.
 
-    ``point=True`` uses the point approximation (`point_lines`): each line sees the 1-D
-    spectra of u, v, w along the flight path, S_r(f) = sum_p sum_i |A_p[r, i]|^2
-    Phi_ii((f - p)/(2 pi lambda)) / (2 pi lambda), variance sigma^2 sum |A_p|^2.
-
     Parameters
     ----------
     prop : Propeller
-        Needs advance_ratio > 0 (the field is swept by the forward speed), a real kernel
-        (sears "none" or "modulus") and, unless ``point``, alpha_T = 0.
+        Needs advance_ratio > 0, alpha_T = 0 and sears "none" or "modulus": the disk
+        integrals are computed once, independent of frequency, which a factor that depends on
+        each line's frequency and on the radius ("per-line") would not allow.
     f : array_like
         Output frequencies [shaft orders].
     sigma : float
@@ -771,54 +885,37 @@ def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman"
     scale : float
         Longitudinal scale L_u [m].
     model : {"von-karman", "dryden"}
-    point : bool
     p_max : int, optional
-        Largest |p| kept (default: 2 B beyond the largest |f|).
+        Largest |p| kept (default: 2 B beyond the largest |f|, and at least 6 B).
 
     Returns
     -------
     LoadSpectrum
 
+    See Also
+    --------
+    point_load_spectrum : the point approximation (gust uniform over the disk).
+    load_spectrum : chooses between the two.
+
     Examples
     --------
-    >>> S = load_spectrum(generic_three_blade(), [0.0, 3.0], sigma=2.0, scale=300.0, point=True)
-    >>> bool(S.psd[2, 0] > S.psd[2, 1])     # point approximation: no blade-frequency peak
-    True
+    >>> S = disk_load_spectrum(generic_three_blade(), [3.0], sigma=2.0, scale=30.0)
+    >>> S.psd.shape
+    (6, 1)
     """
-    _check_propeller(prop)
-    point = as_flag(point, "point")
-    ff = np.atleast_1d(as_array(f, "f", ndim=(0, 1)))
-    sig = as_scalar(sigma, "sigma", nonnegative=True) / prop.tip_speed
-    ell = as_scalar(scale, "scale", positive=True) / prop.radius
-    model = as_choice(model, "model", TURBULENCE_MODELS)
-    if prop.advance_ratio <= 0:
-        raise ValueError("advance_ratio must be > 0 for spectra (the propeller sweeps the frozen "
-                         "field with its forward speed)")
-    if prop.sears == "complex":
-        raise ValueError("sears must be 'none' or 'modulus' for spectra (a complex factor is "
-                         "not a real system)")
+    ff, sig, ell, model, thrust = _spectrum_inputs(prop, f, sigma, scale, model)
+    if prop.sears == "per-line":
+        raise ValueError("sears must be 'none' or 'modulus' for the disk spectrum: its disk "
+                         "integrals are computed once for all frequencies (use "
+                         "point_load_spectrum for the per-line factor)")
+    if prop.alpha_T != 0.0:
+        raise ValueError("alpha_T must be 0 for the disk spectrum (use point_load_spectrum)")
     lam = prop.advance_ratio
     B = prop.blades
-    thrust = float(steady_loads(prop)[0])
     if p_max is None:                # six blade orders at least, so the variance keeps them all
         p_max = max(6 * B, B * int(np.ceil(np.abs(ff).max() / B)) + 2 * B)
-    P = B * np.arange(-(as_int(p_max, "p_max", low=0) // B), p_max // B + 1)
-    if point:
-        p_pt, A_pt = point_lines(prop)
-        A2 = np.abs(A_pt) ** 2                                            # (6, 3, n_p)
-        u = _one_dimensional(model, "u")
-        w = _one_dimensional(model, "w")
-        psd = np.zeros((6, ff.size))
-        for i, p in enumerate(p_pt):
-            Om = 2 * np.pi * (ff - p) / (2 * np.pi * lam)                 # rad per R
-            th_u = 2 * np.pi * u(Om, sig, ell) / (2 * np.pi)              # per cycle/R, /2pi lam
-            th_w = 2 * np.pi * w(Om, sig, ell) / (2 * np.pi)
-            psd += (A2[:, 0, i, None] * th_u + (A2[:, 1, i, None] + A2[:, 2, i, None]) * th_w) \
-                / lam
-        var = sig**2 * A2.sum(axis=(1, 2))
-        return LoadSpectrum(ff, psd, var, thrust, sig, True)
-    if prop.alpha_T != 0.0:
-        raise ValueError("alpha_T must be 0 for the full spectrum (use point=True otherwise)")
+    p_max = as_int(p_max, "p_max", low=0)
+    P = B * np.arange(-(p_max // B), p_max // B + 1)
     key = ("spectral", tuple(P.tolist()))
     if key not in prop._cache:                 # the turbulence-independent part, once per P
         prop._cache[key] = _disk_integrals(prop, P)
@@ -875,3 +972,25 @@ def _disk_integrals(prop, P):
     Qxc = 4 * np.pi * np.real(a[:, 0] * np.conj(ac)).mean(axis=-1)
     Qcc = 2 * np.pi * (np.abs(ac) ** 2).mean(axis=-1)
     return ka, wka, Q0 - Qcc, Q0 - Qxx, Qxc
+
+
+def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman",
+                  point: bool = False, p_max=None) -> LoadSpectrum:
+    """Time-averaged load PSDs in isotropic turbulence: `disk_load_spectrum`, or with
+    ``point=True`` `point_load_spectrum` (``p_max`` then unused).
+
+    See Also
+    --------
+    disk_load_spectrum, point_load_spectrum : the two models, with their input rules.
+
+    Examples
+    --------
+    >>> S = load_spectrum(generic_three_blade(), [0.0], sigma=2.0, scale=300.0, point=True)
+    >>> bool(S.point)
+    True
+    """
+    if as_flag(point, "point"):
+        if p_max is not None:
+            as_int(p_max, "p_max", low=0)
+        return point_load_spectrum(prop, f, sigma=sigma, scale=scale, model=model)
+    return disk_load_spectrum(prop, f, sigma=sigma, scale=scale, model=model, p_max=p_max)

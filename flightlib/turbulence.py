@@ -571,3 +571,65 @@ def simulate_filter(system, duration, dt, rng=None, *, noise="MIL", n_records=No
         y += x0[:, [j]] * g[None, :]
     t = dt * np.arange(n_samples)
     return FilterRecord(t=t, y=y[0] if n_records is None else y)
+
+
+# ---------------------------------------------------------------- isotropic energy spectrum --
+# The three-dimensional view of the same isotropic field, used by flightlib.propeller for the
+# loads of a propeller disk (Barlow's Part IV, lost, carried on by the companion).
+
+__all__ += ["TURBULENCE_MODELS", "energy_spectrum"]
+
+#: The one-dimensional models from which `energy_spectrum` builds E(k).
+TURBULENCE_MODELS = ("von-karman", "dryden")
+
+
+def energy_spectrum(k, sigma, L, *, model: str = "von-karman") -> np.ndarray:
+    """Energy spectrum E(k) of isotropic turbulence from the longitudinal gust spectrum.
+
+    For isotropic turbulence the two-sided longitudinal spectrum Phi_u(Omega) fixes E through
+    ``E(k) = k^3 d/dk[(1/k) dPhi_u/dk] = k^2 Phi_u'' - k Phi_u'`` (Batchelor's relation), here
+    by five-point differences of `von_karman_spectrum` or `dryden_spectrum` in the
+    MIL-F-8785C form with one scale for u, v and w (the isotropic set), relative step 1e-2.
+    Below k L = 0.02, where the differences lose digits, the exact small-k law E ~ k^4 of both
+    models is continued from k L = 0.02.
+
+    Parameters
+    ----------
+    k : array_like
+        Wave-number magnitude [rad/m], >= 0.
+    sigma : float
+        Rms of each velocity component [m/s].
+    L : float
+        Longitudinal scale L_u [m] (the ell of the u spectrum).
+    model : {"von-karman", "dryden"}
+
+    Returns
+    -------
+    ndarray
+        E(k) [m^3/s^2], with integral over (0, inf) = (3/2) sigma^2; the spectrum tensor is
+        Phi_ij(k) = E(k) / (4 pi k^2) (delta_ij - k_i k_j / k^2), per (rad/m)^3.
+
+    See Also
+    --------
+    von_karman_spectrum, dryden_spectrum : the one-dimensional spectra E is built from.
+
+    Examples
+    --------
+    >>> from scipy.integrate import quad
+    >>> area = quad(lambda k: energy_spectrum(k, 1.0, 10.0), 0, np.inf, limit=200)[0]
+    >>> round(area, 4)
+    1.5
+    """
+    kk = as_array(k, "k", nonnegative=True)
+    sigma = as_scalar(sigma, "sigma", nonnegative=True)
+    L = as_scalar(L, "L", positive=True)
+    model = as_choice(model, "model", TURBULENCE_MODELS)
+    fn = von_karman_spectrum if model == "von-karman" else dryden_spectrum
+    k0 = 0.02 / L
+    x = np.maximum(kk, k0)
+    h = 1e-2 * x
+    f = [fn(x + j * h, sigma, L, component="u", form="MIL-F-8785C") for j in (-2, -1, 0, 1, 2)]
+    d1 = (f[0] - 8 * f[1] + 8 * f[3] - f[4]) / (12 * h)
+    d2 = (-f[0] + 16 * f[1] - 30 * f[2] + 16 * f[3] - f[4]) / (12 * h**2)
+    E = x**2 * d2 - x * d1
+    return np.where(kk < k0, E * (kk / k0) ** 4, E)

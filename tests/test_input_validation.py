@@ -44,6 +44,7 @@ from matplotlib.figure import Figure
 import flightlib
 from flightlib import adjoint as ad
 from flightlib import admittances as adm
+from flightlib import aerodynamics as aero
 from flightlib import (
     aircraft,
     checks,
@@ -80,6 +81,7 @@ VALIDATED_MODULES = [
     "flightlib.wind_models",
     "flightlib.adjoint",
     "flightlib.variable_systems",
+    "flightlib.aerodynamics",
     "flightlib.propeller",
     "flightlib.plotting",
     "flightlib.explorers",
@@ -617,10 +619,15 @@ add(vs.modulated_filter_time_varying_response,
 add(vs.modulated_filter_impulse_spectrum,
     dict(a=1.0, eps=0.5, Omega=2.0, tbar=np.array([0.0, 0.5]), f_o=np.array([-1.0, 0.3])),
     positive=("a", "Omega"), ndim={"tbar": (0, 1), "f_o": (0, 1)})
-add(vs.theodorsen, dict(k=np.array([0.1, 0.5, 2.0])), positive=("k",))
-add(vs.sears, dict(k=np.array([-1.0, 0.0, 0.5]), reference="leading-edge"))
-add(vs.sears_liepmann, dict(k=np.array([-1.0, 0.0, 0.5])))
-add(vs.wing_gust_lift,
+
+
+# ======================================================================================
+# flightlib.aerodynamics (reduced frequencies k = omega c / 2U; wave numbers in cycles/m)
+# ======================================================================================
+add(aero.theodorsen, dict(k=np.array([0.1, 0.5, 2.0])), positive=("k",))
+add(aero.sears, dict(k=np.array([-1.0, 0.0, 0.5]), reference="leading-edge"))
+add(aero.sears_liepmann, dict(k=np.array([-1.0, 0.0, 0.5])))
+add(aero.wing_gust_lift,
     dict(k_x=np.array([0.0, 0.1, 0.2]), k_y=np.array([0.0, 0.05, -0.05]), chord=1.0,
          semispan=5.0, speed=50.0, rho=1.225),
     positive=("chord", "semispan", "speed", "rho"), matched=(("k_y", "k_x"),))
@@ -649,11 +656,12 @@ _state = pr.blade_state(_prop)
 add(pr.blade_state, dict(prop=_prop))
 add(pr.transform_T, dict(alpha_T=0.2))
 add(pr.perturbation_matrix,
-    dict(prop=_prop, theta=np.array([0.0, 1.0]), frame="hub", state=_state),
+    dict(prop=_prop, theta=np.array([0.0, 1.0]), frame="hub", state=_state, part="lift"),
     ndim={"theta": (0, 1)})
-add(pr.azimuth_harmonics, dict(prop=_prop, n_theta=16, state=_state), positive=("n_theta",))
+add(pr.azimuth_harmonics, dict(prop=_prop, n_theta=16, state=_state, part="drag"),
+    positive=("n_theta",))
 add(pr.steady_loads, dict(prop=_prop, n_theta=16), positive=("n_theta",))
-add(pr.point_lines, dict(prop=_prop, n_theta=16), positive=("n_theta",))
+add(pr.point_lines, dict(prop=_prop, n_theta=16, f_eff=0.5), positive=("n_theta",))
 _k_wave = np.array([0.1, 0.3, 0.0])
 add(pr.propeller_transfer_lines,
     dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, p_max=6, n_theta=16,
@@ -664,12 +672,19 @@ add(pr.simulate_gust_response,
     ndim={"wavenumber": (1,), "theta1": (0, 1)})
 add(pr.lines_from_simulation, dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, n_samples=16),
     positive=("n_samples",), ndim={"wavenumber": (1,)})
-add(pr.energy_spectrum, dict(k=np.array([0.0, 0.01, 1.0]), sigma=1.0, L=10.0, model="dryden"),
-    nonnegative=("k", "sigma"), positive=("L",))
+add(tb.energy_spectrum, dict(k=np.array([0.0, 0.01, 1.0]), sigma=1.0, L=10.0, model="dryden"),
+    nonnegative=("k", "sigma"), positive=("L",))   # flightlib.turbulence, used by propeller
 add(pr.load_spectrum,
     dict(prop=_prop, f=np.array([0.0, 3.0]), sigma=2.0, scale=300.0, model="von-karman",
          point=False, p_max=3),
     nonnegative=("sigma", "p_max"), positive=("scale",), ndim={"f": (0, 1)})
+add(pr.disk_load_spectrum,
+    dict(prop=_prop, f=np.array([0.0, 3.0]), sigma=2.0, scale=300.0, model="dryden", p_max=3),
+    nonnegative=("sigma", "p_max"), positive=("scale",), ndim={"f": (0, 1)})
+add(pr.point_load_spectrum,
+    dict(prop=_prop.replace(sears="per-line"), f=np.array([0.0, 3.0]), sigma=2.0, scale=300.0,
+         model="von-karman"),
+    nonnegative=("sigma",), positive=("scale",), ndim={"f": (0, 1)})
 
 # ======================================================================================
 # flightlib.plotting and flightlib.explorers

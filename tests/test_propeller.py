@@ -8,12 +8,11 @@ import sympy as sp
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from flightlib import turbulence
 from flightlib.propeller import (
     Propeller,
+    azimuth_harmonics,
     blade_state,
     blade_sum,
-    energy_spectrum,
     generic_three_blade,
     lines_from_simulation,
     load_spectrum,
@@ -25,6 +24,7 @@ from flightlib.propeller import (
     transform_T,
 )
 from flightlib.propeller import _element_forces as element_forces
+from flightlib.turbulence import energy_spectrum
 
 PROP = generic_three_blade()
 
@@ -85,7 +85,10 @@ def test_bad_call_arguments():
     with pytest.raises(ValueError, match="alpha_T"):
         load_spectrum(PROP.replace(alpha_T=0.1), [1.0], sigma=1.0, scale=100.0)
     with pytest.raises(ValueError, match="sears"):
-        load_spectrum(PROP.replace(sears="complex"), [1.0], sigma=1.0, scale=100.0)
+        load_spectrum(PROP.replace(sears="per-line"), [1.0], sigma=1.0, scale=100.0)
+    with pytest.raises(ValueError, match="harmonics"):
+        propeller_transfer_lines(PROP.replace(sears="per-line"), [0.1, 0.2, 0.0],
+                                 harmonics=azimuth_harmonics(PROP))
     with pytest.raises(ValueError, match="advance_ratio"):
         load_spectrum(PROP.replace(advance_ratio=0.0), [1.0], sigma=1.0, scale=100.0,
                       point=True)
@@ -197,13 +200,19 @@ def test_momentum_theory_is_satisfied():
     # bisection to 2^-60 of the bracket: residual at rounding level
     np.testing.assert_allclose(PROP.blades * X, 4 * np.pi * st_.eta * st_.lam0 * (st_.lam0 - lam),
                                rtol=1e-12)
+    # at a thrust-axis angle: Glauert's mass flux, axial and edgewise parts of the velocity
+    prop = PROP.replace(alpha_T=0.4)
+    st_ = blade_state(prop)
+    X, _ = element_forces(prop.lift_slope, prop.drag, st_.sigma, st_.beta, st_.lam0, st_.eta)
+    flux = np.hypot(st_.lam0, lam * math.sin(0.4))
+    np.testing.assert_allclose(prop.blades * X, 4 * np.pi * st_.eta * flux * st_.u_i, rtol=1e-12)
 
 
 # -- transfer lines, eq. (75), against the time-domain sweep -----------------------------------
 
 @pytest.mark.parametrize("B", [2, 3, 4])
 @pytest.mark.parametrize("alpha_deg", [0.0, 10.0])
-@pytest.mark.parametrize("mode", ["none", "modulus", "complex"])
+@pytest.mark.parametrize("mode", ["none", "modulus"])
 def test_series_agrees_with_time_domain_simulation(B, alpha_deg, mode):
     prop = PROP.replace(blades=B, alpha_T=math.radians(alpha_deg), sears=mode)
     # with alpha_T != 0 the kernel has all azimuth harmonics; 128 samples resolve them to 1e-15
@@ -249,9 +258,12 @@ def test_point_matrix_structure_and_two_blade_lines():
     mask = np.zeros((6, 3), bool)
     mask[[0, 1, 2, 3, 4, 5], [0, 1, 2, 0, 1, 2]] = True
     assert np.abs(A[~mask]).max() < 1e-15 * np.abs(A).max()
-    # the Sears factor keeps the rotational symmetry
-    _, Ac = point_lines(PROP.replace(sears="complex"))
+    # the per-line Sears factor keeps the rotational symmetry, and at f_eff = 0 it is 1
+    _, Ac = point_lines(PROP.replace(sears="per-line"), f_eff=0.7)
     assert Ac[2, 2, 0] == pytest.approx(Ac[1, 1, 0], rel=1e-13)
+    _, A0 = point_lines(PROP.replace(sears="per-line"))
+    _, Aq = point_lines(PROP.replace(sears="none"))
+    np.testing.assert_allclose(A0, Aq, atol=1e-16)
     # B = 2: the l = +-2 harmonics survive as 2P lines for a uniform in-plane gust
     p2, A2 = point_lines(PROP.replace(blades=2))
     assert p2.tolist() == [-2, 0, 2]
@@ -273,36 +285,6 @@ def test_zero_frequency_normal_force_is_linear_in_thrust_axis_angle():
 
 
 # -- turbulence and spectra (the extension beyond eq. (75)) -------------------------------------
-
-def test_energy_spectrum_against_closed_forms():
-    # E = k^3 d/dk (k^-1 dPhi_u/dk) done by sympy on the printed two-sided forms
-    k, ell, a = sp.symbols("k ell a", positive=True)
-    forms = {"von-karman": ell / sp.pi / (1 + (a * ell * k) ** 2) ** sp.Rational(5, 6),
-             "dryden": ell / sp.pi / (1 + (ell * k) ** 2)}
-    for model, phi in forms.items():
-        E = sp.lambdify((k, ell, a), sp.simplify(k**3 * sp.diff(sp.diff(phi, k) / k, k)))
-        kk = np.geomspace(0.05, 50, 30) / 10.0
-        exact = E(kk, 10.0, turbulence.VON_KARMAN_A)
-        # five-point differences with relative step 1e-2: truncation ~1e-8 relative
-        np.testing.assert_allclose(energy_spectrum(kk, 1.0, 10.0, model=model), exact,
-                                   rtol=1e-6)
-
-
-def test_energy_spectrum_reproduces_the_transverse_spectrum():
-    # isotropy: Phi_w(k1) = integral over the plane of E/(4 pi k^2)(1 - k2^2/k^2); compare with
-    # chapter 2's w spectrum (MIL-F-8785C, same L): Phi_22 = 1/2 int_k1^inf E/k (1 + k1^2/k^2) dk
-    from scipy.integrate import quad
-
-    for model, fn in (("von-karman", turbulence.von_karman_spectrum),
-                      ("dryden", turbulence.dryden_spectrum)):
-        for k1 in (0.01, 0.1, 1.0):
-            def integrand(k, model=model, k1=k1):
-                return energy_spectrum(k, 1.3, 10.0, model=model)[()] / k * (1 + k1**2 / k**2) / 4
-
-            val = quad(integrand, k1, np.inf, limit=400)[0]
-            ref = fn(k1, 1.3, 10.0, component="w", form="MIL-F-8785C")[()]
-            assert val == pytest.approx(ref, rel=1e-5)
-
 
 def test_point_spectrum_integrates_to_its_variance():
     f = np.concatenate([-np.geomspace(1e3, 1e-6, 6000), np.geomspace(1e-6, 1e3, 6000)])
@@ -437,3 +419,50 @@ def test_variance_against_monte_carlo_random_fourier_modes():
         assert abs(mc[r] - full[r]) < 3 * err[r]
     # and the Monte Carlo sees the three-dimensional effect the point approximation misses
     assert abs(mc[5] - point[5]) > 5 * err[5]
+
+
+# -- the per-line Sears factor ------------------------------------------------------------------
+
+def test_per_line_sears_keeps_conjugate_symmetry_and_tends_to_quasi_static():
+    # real kernel: the wave (-k, -f_i) must give the conjugate lines, p -> -p (H(-f) = H*(f))
+    prop = PROP.replace(sears="per-line")
+    k = np.array([0.05, 0.4, 0.2])
+    one = propeller_transfer_lines(prop, k, 0.3)
+    other = propeller_transfer_lines(prop, -k, -0.3)
+    assert one.p.tolist() == (-other.p[::-1]).tolist()
+    scale = np.abs(one.amplitude).max()
+    np.testing.assert_allclose(other.amplitude[..., ::-1], np.conj(one.amplitude),
+                               atol=1e-14 * scale)
+    # a chord 1e-6 of the standard one: every reduced frequency -> 0 and S -> 1
+    tiny = prop.replace(chord=prop.chord * 1e-6)
+    ref = tiny.replace(sears="none")
+    a, b = (propeller_transfer_lines(x, k, 0.3).amplitude for x in (tiny, ref))
+    np.testing.assert_allclose(a, b, atol=1e-5 * np.abs(b).max())      # S = 1 - O(k log k)
+
+
+def test_per_line_sears_uses_each_lines_frequency():
+    # one blade element, lift only: the line p of a wave with k_a = 0 carries
+    # S((f_eff) sigma / 2 V0) exactly (n = 0), whatever p
+    prop = PROP.replace(sears="per-line", drag=0.0, n_radial=2)
+    st_ = blade_state(prop)
+    f_eff = 1.7
+    _, A = point_lines(prop, f_eff=f_eff)
+    _, Aq = point_lines(prop.replace(sears="none"))
+    from flightlib.aerodynamics import sears
+    S = sears(f_eff * st_.sigma / (2 * np.hypot(st_.lam0, st_.eta)))
+    h = azimuth_harmonics(prop.replace(sears="none"))[1][2, 2, 2]      # Z_w, l = 0
+    expected = prop.blades * np.sum(h * S * prop.nodes[1])
+    assert A[2, 2, 0] == pytest.approx(expected, rel=1e-12)
+    assert abs(A[2, 2, 0]) < abs(Aq[2, 2, 0])
+
+
+def test_point_spectrum_with_per_line_factor_integrates_to_its_variance():
+    f = np.concatenate([-np.geomspace(1e4, 1e-6, 6000), np.geomspace(1e-6, 1e4, 6000)])
+    S = load_spectrum(PROP.replace(sears="per-line"), f, sigma=2.0, scale=30.0, model="dryden",
+                      point=True)
+    area = np.trapezoid(S.psd, f, axis=-1)
+    # Dryden tails ~ f^-2: the truncation at |f| = 1e4 leaves ~1e-5 of the variance;
+    # the trapezoid on 6000 geometric points per side errs by ~1e-5 too
+    np.testing.assert_allclose(area, S.variance, rtol=1e-3)
+    quasi = load_spectrum(PROP.replace(sears="none"), [0.0], sigma=2.0, scale=30.0, point=True)
+    assert np.all(S.variance[[0, 2]] < quasi.variance[[0, 2]])

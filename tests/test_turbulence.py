@@ -243,3 +243,37 @@ def test_filter_bad_inputs():
         tb.simulate_filter(H, -1.0, 0.1)
     with pytest.raises(ValueError, match="n_records"):
         tb.simulate_filter(H, 1.0, 0.1, n_records=0)
+
+
+# -- the isotropic energy spectrum (used by flightlib.propeller) --------------------------------
+
+def test_energy_spectrum_against_closed_forms():
+    # E = k^3 d/dk (k^-1 dPhi_u/dk) done by sympy on the printed two-sided forms
+    import sympy
+
+    k, ell, a = sympy.symbols("k ell a", positive=True)
+    forms = {"von-karman": ell / sympy.pi / (1 + (a * ell * k) ** 2) ** sympy.Rational(5, 6),
+             "dryden": ell / sympy.pi / (1 + (ell * k) ** 2)}
+    for model, phi in forms.items():
+        E = sympy.lambdify((k, ell, a),
+                           sympy.simplify(k**3 * sympy.diff(sympy.diff(phi, k) / k, k)))
+        kk = np.geomspace(0.05, 50, 30) / 10.0
+        exact = E(kk, 10.0, tb.VON_KARMAN_A)
+        # five-point differences with relative step 1e-2: truncation ~1e-8 relative
+        np.testing.assert_allclose(tb.energy_spectrum(kk, 1.0, 10.0, model=model), exact,
+                                   rtol=1e-6)
+
+
+def test_energy_spectrum_reproduces_the_transverse_spectrum():
+    # isotropy: Phi_w(k1) = integral over the plane of E/(4 pi k^2)(1 - k2^2/k^2); compare with
+    # chapter 2's w spectrum (MIL-F-8785C, same L): Phi_22 = 1/2 int_k1^inf E/k (1 + k1^2/k^2) dk
+    for model, fn in (("von-karman", tb.von_karman_spectrum),
+                      ("dryden", tb.dryden_spectrum)):
+        for k1 in (0.01, 0.1, 1.0):
+            def integrand(k, model=model, k1=k1):
+                E = tb.energy_spectrum(k, 1.3, 10.0, model=model)[()]
+                return E / k * (1 + k1**2 / k**2) / 4
+
+            val = quad(integrand, k1, np.inf, limit=400)[0]
+            ref = fn(k1, 1.3, 10.0, component="w", form="MIL-F-8785C")[()]
+            assert val == pytest.approx(ref, rel=1e-5)
