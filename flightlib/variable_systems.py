@@ -100,6 +100,10 @@ def kernel_output(kernel, w, dt) -> np.ndarray:
     ndarray, shape (N,)
         Output samples z(t_k).
 
+    See Also
+    --------
+    output_by_route : the same output by any of the four routes of Fig. 1.
+
     Examples
     --------
     >>> import numpy as np
@@ -139,6 +143,11 @@ def time_varying_response(kernel, dt, f_i) -> np.ndarray:
     ndarray, shape (N, len(f_i))
         Complex H(t_k, f_i); for an LTI kernel all rows are equal.
 
+    See Also
+    --------
+    impulse_response_spectrum : the other middle function of Fig. 1, eq. (8).
+    modulated_filter_time_varying_response : the closed form for the example system.
+
     Examples
     --------
     >>> import numpy as np
@@ -177,6 +186,11 @@ def impulse_response_spectrum(kernel, dt, f_o) -> np.ndarray:
     -------
     ndarray, shape (N, len(f_o))
         Complex h(f_o, tbar_k) for impulse times tbar_k = k dt.
+
+    See Also
+    --------
+    time_varying_response : the other middle function of Fig. 1, eq. (7).
+    modulated_filter_impulse_spectrum : the closed form for the example system.
 
     Examples
     --------
@@ -278,6 +292,10 @@ def output_by_route(kernel, w, dt, *, route: str) -> np.ndarray:
     ndarray, shape (N,)
         Complex output samples.
 
+    See Also
+    --------
+    kernel_output : the convolution route, eq. (5), alone.
+
     Examples
     --------
     >>> import numpy as np
@@ -370,6 +388,10 @@ def modulated_filter_time_varying_response(a, eps, Omega, t, f_i) -> np.ndarray:
     -------
     ndarray, shape (len(t), len(f_i))
 
+    See Also
+    --------
+    time_varying_response : the same function from a sampled kernel.
+
     Examples
     --------
     >>> H = modulated_filter_time_varying_response(1.0, 0.0, 1.0, [0.0], [0.0])
@@ -391,6 +413,10 @@ def modulated_filter_impulse_spectrum(a, eps, Omega, tbar, f_o) -> np.ndarray:
     Returns
     -------
     ndarray, shape (len(tbar), len(f_o))
+
+    See Also
+    --------
+    impulse_response_spectrum : the same function from a sampled kernel.
 
     Examples
     --------
