@@ -466,3 +466,20 @@ def test_point_spectrum_with_per_line_factor_integrates_to_its_variance():
     np.testing.assert_allclose(area, S.variance, rtol=1e-3)
     quasi = load_spectrum(PROP.replace(sears="none"), [0.0], sigma=2.0, scale=30.0, point=True)
     assert np.all(S.variance[[0, 2]] < quasi.variance[[0, 2]])
+
+
+def test_kernel_parts_add_up_and_lift_part_is_linear_in_the_lift_slope():
+    theta = np.linspace(0, 2 * np.pi, 7)
+    prop = PROP.replace(sears="none", alpha_T=0.2)
+    total = perturbation_matrix(prop, theta)
+    lift = perturbation_matrix(prop, theta, part="lift")
+    drag = perturbation_matrix(prop, theta, part="drag")
+    np.testing.assert_allclose(lift + drag, total, atol=1e-15)
+    # the drag part does not depend on the lift slope at a fixed reference flow
+    st_ = blade_state(prop)
+    other = perturbation_matrix(prop.replace(lift_slope=2 * prop.lift_slope), theta, state=st_,
+                                part="drag")
+    np.testing.assert_allclose(other, drag, atol=1e-15)
+    # and with the 1/rev modulus only the lift part changes
+    mod = perturbation_matrix(prop.replace(sears="modulus"), theta, part="drag")
+    np.testing.assert_allclose(mod, drag, atol=1e-15)
