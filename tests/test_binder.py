@@ -1,0 +1,136 @@
+"""The repo2docker image (mybinder.org, BinderHub, a department hub's image build).
+
+The image is described by ``binder/``: ``requirements.txt`` (the pinned environment.txt, which
+installs flightlib too), ``runtime.txt`` (CPython 3.11, the pins' interpreter) and ``postBuild``
+(JupyterLab opens the ``.md`` chapters as notebooks). Without Docker: ``repo2docker --no-build``
+renders the Dockerfile of a fresh copy of the repository, and the test reads what it installs;
+``postBuild`` is executed in a scratch environment and JupyterLab's own settings code must then
+report the jupytext notebook as the default viewer of Markdown.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import shutil
+import subprocess
+import sys
+import venv
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parent.parent
+BIN = Path(sys.executable).parent
+DOCMANAGER = "@jupyterlab/docmanager-extension:plugin"
+
+
+def _fresh_copy(dest: Path) -> Path:
+    """The files a clone of this working tree would have (tracked and new, not ignored)."""
+    listed = subprocess.run(["git", "ls-files", "-z", "--cached", "--others",
+                             "--exclude-standard"], cwd=ROOT, capture_output=True, check=True)
+    for name in filter(None, listed.stdout.decode().split("\0")):
+        source = ROOT / name
+        if source.is_file():
+            (dest / name).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(source, dest / name)
+    return dest
+
+
+def _requirements(path: Path) -> list[str]:
+    """The requirement lines of a pip file, following ``-r`` relative to the file."""
+    lines = []
+    for raw in path.read_text().splitlines():
+        line = raw.split("#", 1)[0].strip()
+        if line.startswith("-r"):
+            lines += _requirements((path.parent / line[2:].strip()).resolve())
+        elif line:
+            lines.append(line)
+    return lines
+
+
+def test_binder_requirements_are_the_pinned_environment():
+    # one list of pins: binder/ refers to environment.txt instead of copying it
+    assert _requirements(ROOT / "binder" / "requirements.txt") == _requirements(
+        ROOT / "environment.txt")
+    pins = _requirements(ROOT / "environment.txt")
+    assert "-e ." in pins, "environment.txt no longer installs flightlib"
+    loose = [p for p in pins if p != "-e ." and not re.fullmatch(r"[\w.\-\[\],]+==[\w.\-+]+", p)]
+    assert not loose, f"requirements without an exact pin: {loose}"
+    assert (ROOT / "binder" / "runtime.txt").read_text().strip() == "python-3.11"
+
+
+@pytest.fixture(scope="module")
+def dockerfile(tmp_path_factory):
+    repo = _fresh_copy(tmp_path_factory.mktemp("fresh-clone"))
+    # mybinder.org builds as an unprivileged jovyan (uid 1000); so does this render
+    result = subprocess.run([str(BIN / "repo2docker"), "--no-build", "--debug",
+                             "--user-id", "1000", "--user-name", "jovyan", str(repo)],
+                            capture_output=True, text=True, timeout=120, cwd=repo)
+    assert result.returncode == 0, result.stderr[-2000:]
+    # binder/runtime.txt is honoured: the environment's interpreter is the pins' CPython 3.11
+    assert "Building conda environment for python=3.11" in result.stderr
+    return result.stdout
+
+
+def test_dockerfile_installs_the_pinned_environment(dockerfile):
+    lines = [line.strip() for line in dockerfile.splitlines()]
+    copy_repo = lines.index("COPY --chown=1000:1000 src/ ${REPO_DIR}/")
+    install = lines.index('RUN ${KERNEL_PYTHON_PREFIX}/bin/pip install --no-cache-dir '
+                          '-r "binder/requirements.txt"')
+    post_build = lines.index("RUN ./binder/postBuild")
+    # the whole repository is in the image before pip runs (`-e .` installs flightlib from it),
+    # and the configuration step runs after the environment is installed
+    assert copy_repo < install < post_build
+    # no other package list is installed next to ours
+    others = [line for line in lines if re.search(r"pip install|conda install|mamba install",
+                                                   line) and "binder/requirements.txt" not in line]
+    assert not [line for line in others if "REPO_DIR" in line or "binder/" in line], others
+
+
+def test_post_build_is_executable_in_git():
+    mode = subprocess.run(["git", "ls-files", "-s", "binder/postBuild"], cwd=ROOT,
+                          capture_output=True, text=True, check=True).stdout.split()
+    assert mode and mode[0] == "100755", f"binder/postBuild is not executable in git: {mode}"
+
+
+def test_post_build_sets_the_lab_default_viewer(tmp_path, monkeypatch):
+    from jupyterlab.commands import get_app_dir
+    from jupyterlab_server.settings_utils import get_settings
+
+    # JupyterLab's app settings live in <prefix>/share/jupyter/lab/settings: postBuild's target
+    assert Path(get_app_dir()).resolve() == (Path(sys.prefix) / "share/jupyter/lab").resolve()
+
+    scratch = tmp_path / "venv"
+    venv.EnvBuilder(with_pip=False).create(scratch)
+    home, config = tmp_path / "home", tmp_path / "jupyter-config"
+    home.mkdir()
+    config.mkdir()
+    env = {**os.environ, "HOME": str(home), "JUPYTER_CONFIG_DIR": str(config),
+           "PATH": f"{scratch / 'bin'}{os.pathsep}{os.environ['PATH']}"}
+    env.pop("VIRTUAL_ENV", None)
+    repo = _fresh_copy(tmp_path / "repo")
+    # as repo2docker runs it: from the repository root, by its shebang, on the env's PATH
+    done = subprocess.run(["./binder/postBuild"], cwd=repo, env=env, capture_output=True,
+                          text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    app_settings = scratch / "share" / "jupyter" / "lab" / "settings"
+    assert (app_settings / "overrides.json").exists(), done.stdout
+    # run twice: repo2docker's postBuild must be repeatable, and keeps other settings
+    (app_settings / "overrides.json").write_text(
+        '{"@jupyterlab/apputils-extension:themes": {"theme": "JupyterLab Dark"}}')
+    subprocess.run(["./binder/postBuild"], cwd=repo, env=env, check=True, capture_output=True)
+
+    # what JupyterLab's settings API answers for the document manager in that environment
+    monkeypatch.setenv("JUPYTER_CONFIG_DIR", str(config))
+    monkeypatch.setenv("HOME", str(home))
+    schemas = Path(get_app_dir()) / "schemas"
+    settings, _ = get_settings(str(app_settings), str(schemas), str(tmp_path / "user-settings"),
+                               schema_name=DOCMANAGER)
+    viewers = settings["schema"]["properties"]["defaultViewers"]["default"]
+    assert viewers["markdown"] == "Jupytext Notebook"
+    assert viewers["myst"] == "Jupytext Notebook"
+    import json
+
+    kept = json.loads((app_settings / "overrides.json").read_text())
+    assert kept["@jupyterlab/apputils-extension:themes"] == {"theme": "JupyterLab Dark"}
