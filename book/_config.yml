@@ -31,10 +31,23 @@ html:
   use_repository_button: false
   home_page_in_navbar: true
 
-# No Binder/Thebe: the book is read offline, and the live version is `make lab`.
+# Launching a chapter live (README, "Teaching with it"). The two settings a fork or a
+# department changes: `repository: url` (this repository's public git address; Binder builds
+# its image from binder/ there and nbgitpuller clones it onto the hub) and
+# `launch_buttons: jupyterhub_url` (the hub the JupyterHub button sends readers to;
+# http://localhost:8000 is a hub started on the reader's own machine). Each page's rocket
+# menu links to Binder and to the hub (an nbgitpuller link) with the chapter's path, and
+# "Live Code" turns its cells into Thebe cells on a Binder kernel; Thebe's JavaScript is
+# fetched only when that button is clicked, so the book still loads nothing off the machine.
+repository:
+  url: https://github.com/flightlib/turbulent-flight-companion
+  branch: main
+  path_to_book: ""
 launch_buttons:
-  thebe: false
   notebook_interface: jupyterlab
+  binderhub_url: https://mybinder.org
+  jupyterhub_url: http://localhost:8000
+  thebe: true
 
 latex:
   latex_documents:
