@@ -86,3 +86,48 @@ lint: $(STAMP)
 
 clean:
 	rm -rf $(BUILD) .jupyter_cache
+
+# ---- Teaching with it (README): the student edition and a classroom on a real JupyterHub ----
+STUDENT := $(BUILD)/student
+CLASSROOM := $(BUILD)/classroom
+CLASSROOM_VENV := $(CLASSROOM)/venv
+CHP := $(CLASSROOM)/node_modules/.bin/configurable-http-proxy
+STUDENTS ?= 8
+CLASSROOM_CHAPTER ?= 01-transforms
+
+.PHONY: student student-check classroom
+
+# Every chapter as a notebook without its solutions, in $(STUDENT)/NN-name.ipynb.
+student: $(STAMP)
+	@rm -rf $(STUDENT)
+	$(BIN)/python -m classroom.student $(STUDENT) $(CHAPTERS)
+
+# The handouts executed top to bottom (each in a fresh kernel), then checked by the test.
+student-check: student
+	@rm -rf $(BUILD)/student-executed
+	FLIGHTLIB_LEDGER_DIR=$(CURDIR)/$(BUILD)/student-executed/ledger \
+	    $(BIN)/python -m classroom.student --execute $(BUILD)/student-executed $(STUDENT)/*.ipynb
+	FLIGHTLIB_STUDENT_EXECUTED=$(CURDIR)/$(BUILD)/student-executed MPLBACKEND=Agg \
+	    $(BIN)/python -m pytest tests/test_student.py -p no:cacheprovider -q
+
+# The hub's environment: the pinned environment plus JupyterHub (classroom/requirements.txt),
+# with postBuild's Lab setting, as a hub built from binder/ would have it.
+$(CLASSROOM_VENV)/.installed: environment.txt pyproject.toml classroom/requirements.txt binder/postBuild
+	@test -x $(CLASSROOM_VENV)/bin/python || $(PYTHON) -m venv $(CLASSROOM_VENV)
+	$(CLASSROOM_VENV)/bin/python -m pip install --quiet --upgrade pip
+	$(CLASSROOM_VENV)/bin/python -m pip install --quiet -r environment.txt -r classroom/requirements.txt
+	$(CLASSROOM_VENV)/bin/python binder/postBuild
+	@touch $@
+
+# The proxy from the npm registry, at the version of classroom/package-lock.json.
+$(CHP): classroom/package.json classroom/package-lock.json
+	@mkdir -p $(CLASSROOM)
+	cp classroom/package.json classroom/package-lock.json $(CLASSROOM)/
+	cd $(CLASSROOM) && npm ci --no-audit --no-fund --loglevel=error
+	@touch $@
+
+# A benchmark, not a test: a JupyterHub on loopback and STUDENTS students at once, each pulling
+# the chapters with nbgitpuller and running CLASSROOM_CHAPTER in a kernel of their own.
+classroom: $(CLASSROOM_VENV)/.installed $(CHP)
+	$(CLASSROOM_VENV)/bin/python benchmarks/classroom.py --students $(STUDENTS) \
+	    --chapter $(CLASSROOM_CHAPTER) --proxy $(CHP) --workdir $(CLASSROOM)/run
