@@ -17,8 +17,10 @@ thread each:
 
 Printed per student: success, seconds to a ready server, seconds to execute the chapter, and the
 memory of their server plus kernel after the chapter ran (RSS, and PSS, which shares the pages
-of common libraries among the processes using them); then the capacity line from the mean RSS,
-with 1 GB = 2**30 bytes and the hub and proxy counted once.
+of common libraries among the processes using them), and the peak RSS (the processes' high-water
+marks); then the capacity line from the mean RSS after the run, with 1 GB = 2**30 bytes and the
+hub and proxy counted once, and the same from the peak, which is what a class running the
+same cells at the same moment needs.
 
 Kernels talk to their servers over IPC (Unix sockets, ``--transport ipc``, the default): with
 TCP each of the simultaneously started servers picks its kernel's five ports by binding port 0
@@ -76,6 +78,7 @@ class Student:
     cells: int = 0
     rss: int = 0
     pss: int = 0
+    peak: int = 0
     error: str = ""
     log: list[str] = field(default_factory=list)
 
@@ -274,15 +277,19 @@ class Classroom:
         self._execute(st, user, kernel, ["".join(c["source"]) for c in cells])
         st.execute_s = time.perf_counter() - t2
         st.cells = len(cells)
-        st.rss, st.pss = self.memory(st.name)
+        st.rss, st.pss, st.peak = self.memory(st.name)
 
     def _execute(self, st: Student, user: str, kernel: str, sources: list[str]) -> None:
         import websocket
 
         session = uuid.uuid4().hex
         url = user.replace("http://", "ws://") + f"/api/kernels/{kernel}/channels"
-        ws = websocket.create_connection(f"{url}?session_id={session}", timeout=5,
+        # the server answers the hand-shake once the new kernel replies to kernel_info: allow
+        # it the cell timeout under load, then poll in 5 s steps so that a hang is reported
+        ws = websocket.create_connection(f"{url}?session_id={session}",
+                                         timeout=self.args.cell_timeout,
                                          header=[f"Authorization: token {st.token}"])
+        ws.settimeout(5)
         try:
             for k, code in enumerate(sources):
                 msg_id = uuid.uuid4().hex
@@ -308,9 +315,16 @@ class Classroom:
                         msg = json.loads(ws.recv())
                     except websocket.WebSocketTimeoutException:
                         continue
+                    kind = msg["header"]["msg_type"]
+                    state = msg["content"].get("execution_state") if kind == "status" else None
+                    if state in ("restarting", "dead"):
+                        # the server's restarter saw the kernel process die (on this machine:
+                        # the kernel killed by the kernel's out-of-memory killer); the request
+                        # in flight is lost, and the new kernel would sit idle for ever
+                        raise RuntimeError(f"cell {k + 1}: the kernel died and the server "
+                                           f"reported it {state!r} (out of memory? see dmesg)")
                     if msg.get("parent_header", {}).get("msg_id") != msg_id:
                         continue
-                    kind = msg["header"]["msg_type"]
                     if kind == "execute_reply":
                         reply = msg["content"]
                     elif kind == "status" and msg["content"]["execution_state"] == "idle":
@@ -321,9 +335,14 @@ class Classroom:
         finally:
             ws.close()
 
-    def memory(self, name: str | None) -> tuple[int, int]:
-        """RSS and PSS summed over this run's processes of a student (None: hub and proxy)."""
-        rss = pss = 0
+    def memory(self, name: str | None) -> tuple[int, int, int]:
+        """RSS, PSS and peak RSS summed over this run's processes of a student.
+
+        ``name=None``: the processes that belong to no student (the hub and its proxy). The peak
+        is each process's high-water mark (VmHWM): the kernel's comes from the chapter's most
+        memory-hungry cell, which every student runs at about the same time in a class.
+        """
+        rss = pss = peak = 0
         for proc in psutil.process_iter(["pid"]):
             try:
                 env = proc.environ()
@@ -332,11 +351,16 @@ class Classroom:
                 if proc.name() == "git":
                     continue
                 info = proc.memory_full_info()
+                status = Path(f"/proc/{proc.pid}/status").read_text()
+                hwm = next(int(line.split()[1]) * 1024 for line in status.splitlines()
+                           if line.startswith("VmHWM:"))
                 rss += info.rss
                 pss += info.pss
-            except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess):
+                peak += hwm
+            except (psutil.NoSuchProcess, psutil.AccessDenied, psutil.ZombieProcess,
+                    FileNotFoundError, StopIteration):
                 continue
-        return rss, pss
+        return rss, pss, peak
 
     # -- the whole class --------------------------------------------------------------------
     def run(self) -> int:
@@ -358,31 +382,34 @@ class Classroom:
             while t.is_alive():  # short joins, so that Ctrl-C is handled at once
                 t.join(0.5)
         wall = time.perf_counter() - t1
-        hub_rss, _ = self.memory(None)
+        hub_rss, _, _ = self.memory(None)
         return self.report(wall, hub_rss)
 
     def report(self, wall: float, hub_rss: int) -> int:
+        mb = 2**20
         print()
         print(f"{'student':<10} {'ok':<4} {'ready s':>8} {'pull s':>7} {'run s':>7} {'cells':>5} "
-              f"{'RSS MB':>7} {'PSS MB':>7}  error")
+              f"{'RSS MB':>7} {'PSS MB':>7} {'peak MB':>8}  error")
         for st in self.students:
             print(f"{st.name:<10} {'yes' if st.ok else 'NO':<4} {st.ready_s:8.1f} {st.pull_s:7.1f} "
-                  f"{st.execute_s:7.1f} {st.cells:5d} {st.rss / 2**20:7.0f} {st.pss / 2**20:7.0f}"
-                  f"  {st.error}")
+                  f"{st.execute_s:7.1f} {st.cells:5d} {st.rss / mb:7.0f} {st.pss / mb:7.0f} "
+                  f"{st.peak / mb:8.0f}  {st.error}")
         done = [st for st in self.students if st.ok]
         print(f"\n{len(done)} of {len(self.students)} students succeeded; the class took "
-              f"{wall:.1f} s; hub and proxy RSS {hub_rss / 2**20:.0f} MB")
+              f"{wall:.1f} s; hub and proxy RSS {hub_rss / mb:.0f} MB")
         if done:
-            mean_rss = sum(st.rss for st in done) / len(done)
-            mean_pss = sum(st.pss for st in done) / len(done)
-            per_gb = int(GIB // mean_rss)
-            need = (60 * mean_rss + hub_rss) / GIB
-            print(f"per student: mean RSS {mean_rss / 2**20:.0f} MB (PSS {mean_pss / 2**20:.0f} "
-                  f"MB), max RSS {max(st.rss for st in done) / 2**20:.0f} MB")
-            print(f"one GB serves {per_gb} students; a class of 60 needs {need:.1f} GB")
-            # the same with shared library pages counted once (what the machine really gives)
-            print(f"(by PSS: one GB serves {int(GIB // mean_pss)} students; a class of 60 needs "
-                  f"{(60 * mean_pss + hub_rss) / GIB:.1f} GB)")
+            def mean(key):
+                return sum(getattr(st, key) for st in done) / len(done)
+
+            rss, pss, peak = mean("rss"), mean("pss"), mean("peak")
+            print(f"per student (server + kernel, after the chapter ran): mean RSS {rss / mb:.0f}"
+                  f" MB (PSS {pss / mb:.0f} MB); peak RSS during the chapter {peak / mb:.0f} MB")
+            print(f"one GB serves {int(GIB // rss)} students; a class of 60 needs "
+                  f"{(60 * rss + hub_rss) / GIB:.1f} GB")
+            # a class runs the same cells at about the same time: size for the peak
+            print(f"(at the chapter's peak, all students at once: one GB serves "
+                  f"{int(GIB // peak)} students; a class of 60 needs "
+                  f"{(60 * peak + hub_rss) / GIB:.1f} GB)")
         return 0 if len(done) == len(self.students) else 1
 
     # -- tear-down --------------------------------------------------------------------------

@@ -142,8 +142,13 @@ def _quadrature_kernel(x, t, freq, sign: float, x_name: str, t_name: str, f_name
         raise ValueError(f"{x_name} must have len({t_name}) = {tt.size} samples along its last "
                          f"axis, got shape {xx.shape}")
     ff = as_array(freq, f_name, ndim=(0, 1), min_size=1)
-    kernel = np.exp(sign * 1j * np.multiply.outer(np.atleast_1d(ff), tt))
-    out = np.trapezoid(xx[..., None, :] * kernel, tt, axis=-1)
+    # a block of frequencies at a time, each row's sum unchanged: the whole (M, N) kernel of
+    # chapter 1's 241 x 100001 grid took 1.6 GB per kernel process (a class of 16 ran out)
+    fs = np.atleast_1d(ff)
+    step = max(1, 2**22 // xx.size)
+    out = np.concatenate([np.trapezoid(
+        xx[..., None, :] * np.exp(sign * 1j * np.multiply.outer(fs[k:k + step], tt)), tt, axis=-1)
+        for k in range(0, fs.size, step)], axis=-1)
     return out[..., 0] if ff.ndim == 0 else out
 
 
