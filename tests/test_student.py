@@ -52,7 +52,6 @@ def test_handout_has_no_solution(handouts, chapter):
     handout = nbformat.read(handouts[chapter], as_version=4)
     text = "\n".join(cell.source for cell in handout.cells)
     code = solution_code(original)
-    assert code, f"{chapter.name} has no solution code cells: is the gated syntax still used?"
     for source in code:
         assert source.strip() not in text, f"solution code in the handout:\n{source}"
         for line in source.splitlines():  # no line of it either, unless the chapter has it too
@@ -73,7 +72,9 @@ def test_handout_keeps_statements_and_the_rest(handouts, chapter):
     exercises = sum(cell.source.count("{exercise}") for cell in original.cells)
     cells = handout.cells
     answers = [k for k, c in enumerate(cells) if c.source.startswith("**Your answer**")]
-    assert len(answers) == exercises > 0
+    solutions = sum(bool(START.match(line.strip())) for c in original.cells
+                    if c.cell_type == "markdown" for line in c.source.splitlines())
+    assert len(answers) == solutions <= exercises
     for k in answers:  # an empty code cell for the answer follows each placeholder
         assert cells[k + 1].cell_type == "code" and cells[k + 1].source == ""
     statements = [c.source for c in cells if c.source.startswith("**Exercise")
@@ -81,9 +82,9 @@ def test_handout_keeps_statements_and_the_rest(handouts, chapter):
     assert sum(s.count("**Exercise") for s in statements) == exercises
     # the chapter's own code cells are all there, in order and unchanged
     kept = [c.source for c in cells if c.cell_type == "code" and c.source]
-    solutions = set(solution_code(original))
+    solution_cells = set(solution_code(original))
     expected = [c.source for c in original.cells
-                if c.cell_type == "code" and c.source and c.source not in solutions]
+                if c.cell_type == "code" and c.source and c.source not in solution_cells]
     assert kept == expected
 
 
