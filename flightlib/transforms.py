@@ -128,8 +128,7 @@ def fourier_series_coefficients(x, t, n_max: int) -> FourierSeries:
     T = 0.5 * (tt[-1] - tt[0])
     n = np.arange(-n_max, n_max + 1)
     omega = n * np.pi / T
-    kernel = np.exp(-1j * np.multiply.outer(omega, tt))  # (harmonics, samples)
-    C = np.trapezoid(xx[..., None, :] * kernel, tt, axis=-1) / (2.0 * T)
+    C = _trapezoid_exp(xx, tt, omega, -1.0) / (2.0 * T)
     return FourierSeries(n=n, omega=omega, C=C, T=float(T))
 
 
@@ -142,14 +141,20 @@ def _quadrature_kernel(x, t, freq, sign: float, x_name: str, t_name: str, f_name
         raise ValueError(f"{x_name} must have len({t_name}) = {tt.size} samples along its last "
                          f"axis, got shape {xx.shape}")
     ff = as_array(freq, f_name, ndim=(0, 1), min_size=1)
-    # a block of frequencies at a time, each row's sum unchanged: the whole (M, N) kernel of
-    # chapter 1's 241 x 100001 grid took 1.6 GB per kernel process (a class of 16 ran out)
-    fs = np.atleast_1d(ff)
-    step = max(1, 2**22 // xx.size)
-    out = np.concatenate([np.trapezoid(
-        xx[..., None, :] * np.exp(sign * 1j * np.multiply.outer(fs[k:k + step], tt)), tt, axis=-1)
-        for k in range(0, fs.size, step)], axis=-1)
+    out = _trapezoid_exp(xx, tt, np.atleast_1d(ff), sign)
     return out[..., 0] if ff.ndim == 0 else out
+
+
+def _trapezoid_exp(xx, tt, freq, sign: float):
+    """Trapezoidal integrals of xx exp(sign i freq tt) over tt, shape (..., len(freq)).
+
+    A block of frequencies at a time, each row's sum unchanged: the whole (M, N) kernel matrix of
+    chapter 1's 241 x 100001 grid took 1.6 GB in each kernel process (a class of 16 ran out).
+    """
+    step = max(1, 2**22 // xx.size)
+    return np.concatenate([np.trapezoid(
+        xx[..., None, :] * np.exp(sign * 1j * np.multiply.outer(freq[k:k + step], tt)), tt,
+        axis=-1) for k in range(0, freq.size, step)], axis=-1)
 
 
 def fourier_transform(x, t, omega) -> np.ndarray:
