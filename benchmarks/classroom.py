@@ -476,7 +476,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return room.run()
     except KeyboardInterrupt as exc:
-        print(f"\ninterrupted ({exc or 'Ctrl-C'}): shutting the class down", flush=True)
+        print(f"\ninterrupted ({str(exc) or 'Ctrl-C'}): shutting the class down", flush=True)
         return 130
     finally:
         signal.signal(signal.SIGINT, signal.SIG_IGN)  # a second Ctrl-C must not stop the clean-up
