@@ -22,11 +22,17 @@ marks); then the capacity line from the mean RSS after the run, with 1 GB = 2**3
 hub and proxy counted once, and the same from the peak, which is what a class running the
 same cells at the same moment needs.
 
-Kernels talk to their servers over IPC (Unix sockets, ``--transport ipc``, the default): with
-TCP each of the simultaneously started servers picks its kernel's five ports by binding port 0
-and releasing it, with nothing to stop two servers from picking the same numbers, and a client
-can then end up talking to another student's kernel (the "one kernel idle while its client
-waits" hang). ``--transport tcp`` runs the class the other way, for comparison.
+The "one kernel idle while its client waits" hang, as it showed here: with 16 students at once
+the machine ran out of memory (chapter 1's Fourier quadrature then built a 241 x 100001 complex
+matrix, 1.6 GB per kernel), the kernel's out-of-memory killer took one kernel, the server's
+restarter started a fresh one, and that kernel sat idle while its client waited for the reply
+to a request the dead kernel had taken with it. flightlib now integrates in blocks (0.43 GB
+peak), and a student's client here fails at once when the server reports its kernel
+"restarting" or "dead". Kernels also talk to their servers over IPC (Unix sockets,
+``--transport ipc``, the default): over TCP each server picks its kernel's five ports by binding
+port 0 and releasing it, and nothing stops two servers starting kernels at the same moment from
+picking the same number (not seen in a run of 8 with ``--transport tcp``, which is kept for
+comparison).
 
 Everything started here carries ``FLIGHTLIB_CLASSROOM=<run id>`` in its environment; on the way
 out (normal end, an error, Ctrl-C or SIGTERM) the servers are stopped through the hub, the hub is
