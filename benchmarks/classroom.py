@@ -24,9 +24,9 @@ same cells at the same moment needs.
 
 The "one kernel idle while its client waits" hang, as it showed here: with 16 students at once
 the machine ran out of memory (chapter 1's Fourier quadrature then built a 241 x 100001 complex
-matrix, 1.6 GB per kernel), the kernel's out-of-memory killer took one kernel, the server's
-restarter started a fresh one, and that kernel sat idle while its client waited for the reply
-to a request the dead kernel had taken with it. flightlib now integrates in blocks (0.43 GB
+matrix, 1.6 GB per kernel), the system's out-of-memory killer took one kernel process, the
+server's restarter started a fresh one, and that kernel sat idle while its client waited for the
+reply to a request the dead kernel had taken with it. flightlib now integrates in blocks (0.43 GB
 peak), and a student's client here fails at once when the server reports its kernel
 "restarting" or "dead". Kernels also talk to their servers over IPC (Unix sockets,
 ``--transport ipc``, the default): over TCP each server picks its kernel's five ports by binding
@@ -325,7 +325,7 @@ class Classroom:
                     state = msg["content"].get("execution_state") if kind == "status" else None
                     if state in ("restarting", "dead"):
                         # the server's restarter saw the kernel process die (on this machine:
-                        # the kernel killed by the kernel's out-of-memory killer); the request
+                        # the process killed by the system's out-of-memory killer); the request
                         # in flight is lost, and the new kernel would sit idle for ever
                         raise RuntimeError(f"cell {k + 1}: the kernel died and the server "
                                            f"reported it {state!r} (out of memory? see dmesg)")
