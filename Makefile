@@ -128,6 +128,8 @@ $(CHP): classroom/package.json classroom/package-lock.json
 
 # A benchmark, not a test: a JupyterHub on loopback and STUDENTS students at once, each pulling
 # the chapters with nbgitpuller and running CLASSROOM_CHAPTER in a kernel of their own.
+# The last run's hub log, homes and database stay in $(CLASSROOM)/run for a look afterwards.
 classroom: $(CLASSROOM_VENV)/.installed $(CHP)
+	@rm -rf $(CLASSROOM)/run
 	$(CLASSROOM_VENV)/bin/python benchmarks/classroom.py --students $(STUDENTS) \
 	    --chapter $(CLASSROOM_CHAPTER) --proxy $(CHP) --workdir $(CLASSROOM)/run
