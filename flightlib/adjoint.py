@@ -28,12 +28,12 @@ from scipy.integrate import solve_ivp
 from scipy.linalg import expm, solve_toeplitz
 
 from ._validation import as_array, as_flag, as_generator, as_int, as_scalar, as_square_matrix
-from .wind_models import ShapingFilter, filter_variance
+from .wind_models import ShapingFilter, as_shaping_filter, filter_variance
 
 __all__ = [
     "TimeVaryingSystem", "AscentTrajectory", "LaunchVehicle", "combined_system",
     "adjoint_weighting_function", "forward_weighting_function", "variance_adjoint",
-    "variance_forward", "variance_monte_carlo", "MonteCarloVariance",
+    "variance_forward", "variance_monte_carlo", "MonteCarloVariance", "mean_wind_response",
     "optimal_weighting_function",
 ]
 
@@ -129,6 +129,11 @@ def variance_forward(system: TimeVaryingSystem, t, *, rtol: float = 1e-10,
     -------
     ndarray
         sigma^2 at the times (units of y squared).
+
+    See Also
+    --------
+    variance_adjoint : the same variance from one backward run per output time.
+    variance_monte_carlo : the same by simulation.
     """
     _check_system(system)
     tt = _times(t, system)
@@ -181,6 +186,10 @@ def adjoint_weighting_function(system: TimeVaryingSystem, t1, t2, *, rtol: float
     -------
     ndarray
         W(t1, t2), output per unit impulse.
+
+    See Also
+    --------
+    forward_weighting_function : W(t1, t2) for all t1 at one t2.
     """
     _check_system(system)
     t1 = as_scalar(t1, "t1")
@@ -195,7 +204,12 @@ def adjoint_weighting_function(system: TimeVaryingSystem, t1, t2, *, rtol: float
 
 
 def forward_weighting_function(system: TimeVaryingSystem, t2, t1, *, rtol: float = 1e-10):
-    """W(t1, t2) for all t1 from one forward run: x(t2+) = B(t2), x' = A x, W = c^T x."""
+    """W(t1, t2) for all t1 from one forward run: x(t2+) = B(t2), x' = A x, W = c^T x.
+
+    See Also
+    --------
+    adjoint_weighting_function : W(t1, t2) for all t2 at one t1.
+    """
     _check_system(system)
     t2 = as_scalar(t2, "t2", low=system.t0)
     s = np.atleast_1d(as_array(t1, "t1", ndim=(0, 1)))
@@ -214,6 +228,11 @@ def variance_adjoint(system: TimeVaryingSystem, t1, *, rtol: float = 1e-10) -> f
 
     sigma^2(t1) = int_t0^t1 W(t1, t2)^2 dt2 + lambda(t0)^T P0 lambda(t0), the integral carried
     as an extra state of the single backward `solve_ivp` run of the adjoint equations.
+
+    See Also
+    --------
+    variance_forward : the forward differential Lyapunov equation.
+    variance_monte_carlo : the same by simulation.
 
     Examples
     --------
@@ -267,6 +286,10 @@ def variance_monte_carlo(system: TimeVaryingSystem, t_end, n_paths, rng=None, *,
     -------
     MonteCarloVariance
         At the step times t0 + dt, ..., t_end.
+
+    See Also
+    --------
+    variance_adjoint, variance_forward : the same variance without sampling error.
     """
     _check_system(system)
     t_end = as_scalar(t_end, "t_end")
@@ -384,7 +407,7 @@ class LaunchVehicle:
 
         I phi''  = -F_s X_E beta + N l_alpha alpha
         m z''    = (F - X) phi + F_s beta + N alpha
-        beta     = k_phi phi + k_rate phi'
+        beta     = k_phi phi + k_rate phi' + k_accel z''
         BM       = M'_alpha alpha + M'_beta beta,  M'_alpha = N l_M, M'_beta = F_s l_Mbeta
 
     (The report writes alpha = phi + y'/V - v_w/V, its y measured the other way.) The numbers
@@ -394,6 +417,8 @@ class LaunchVehicle:
     axial_force_coefficient [-] (X = Q S C_A), gimbal_force F_s [N/rad], gimbal_arm X_E [m],
     area S [m^2], normal_force_slope C_N_alpha [1/rad], cp_arm l_alpha [m] (centre of pressure
     ahead of the centre of mass: aerodynamically unstable), k_phi [-], k_rate [s],
+    k_accel [rad per m/s^2] (accelerometer feedback, as in the report's control law; 0 by
+    default, the loop z'' -> beta -> z'' is solved algebraically, 1 - F_s k_accel/m != 0),
     moment_arm_alpha l_M [m], moment_arm_beta l_Mbeta [m].
     """
 
@@ -410,6 +435,7 @@ class LaunchVehicle:
     cp_arm: float = 40.0
     k_phi: float = 1.0
     k_rate: float = 1.2
+    k_accel: float = 0.0
     moment_arm_alpha: float = 25.0
     moment_arm_beta: float = 10.0
 
@@ -486,14 +512,13 @@ def combined_system(vehicle: LaunchVehicle, wind: ShapingFilter, *, t0: float = 
 
     if not isinstance(vehicle, LaunchVehicle):
         raise TypeError(f"vehicle must be a LaunchVehicle, got {type(vehicle).__name__}")
-    if not isinstance(wind, ShapingFilter):
-        raise TypeError(f"wind must be a ShapingFilter, got {type(wind).__name__}")
+    as_shaping_filter(wind, "wind")
     t0 = as_scalar(t0, "t0", positive=True)
     output = as_choice(output, "output", _OUTPUTS)
     traj = vehicle.trajectory
 
     alpha_row = np.array([0.0, 0.0, 1.0, 0.0, 0.0])          # + v_w/V and - z'/V below
-    beta_row = np.array([0.0, 0.0, vehicle.k_phi, vehicle.k_rate, 0.0])
+    beta0_row = np.array([0.0, 0.0, vehicle.k_phi, vehicle.k_rate, 0.0])
     memo = {}
 
     def at(t):
@@ -502,16 +527,24 @@ def combined_system(vehicle: LaunchVehicle, wind: ShapingFilter, *, t0: float = 
         if memo.get("t") != t:
             k = vehicle._coefficients(t)
             hdot = float(traj._climb_rate(t))
-            Af, Bf = wind._matrices(float(traj._altitude(t)))
+            Af, Bf = wind.matrices(float(traj._altitude(t)), check=False)
             V = k["V"]
             alpha = alpha_row.copy()
             alpha[0], alpha[4] = 1 / V, -1 / V          # alpha = phi - z'/V + v_w/V
             M = np.zeros((5, 5))
             M[:2, :2] = hdot * Af
             M[2, 3] = 1.0
+            # z'' = g_phi phi + g_beta beta + g_alpha alpha with beta = beta0 + k_accel z''
+            rest = k["g_alpha"] * alpha + k["g_beta"] * beta0_row
+            rest[2] += k["g_phi"]
+            loop = 1.0 - k["g_beta"] * vehicle.k_accel
+            if abs(loop) < 1e-9:
+                raise ValueError(f"k_accel = {vehicle.k_accel} makes the accelerometer loop "
+                                 f"singular at t = {t} s (1 - F_s k_accel/m = 0)")
+            zdd = rest / loop
+            beta_row = beta0_row + vehicle.k_accel * zdd
             M[3] = -k["mu_beta"] * beta_row + k["mu_alpha"] * alpha
-            M[4] = k["g_beta"] * beta_row + k["g_alpha"] * alpha
-            M[4, 2] += k["g_phi"]
+            M[4] = zdd
             B = np.concatenate([np.sqrt(hdot) * Bf, np.zeros(3)])
             c = {"bending_moment": k["M_alpha"] * alpha + k["M_beta"] * beta_row,
                  "angle_of_attack": alpha, "wind": np.eye(5)[0], "attitude": np.eye(5)[2],
@@ -533,6 +566,97 @@ def combined_system(vehicle: LaunchVehicle, wind: ShapingFilter, *, t0: float = 
     P0 = np.zeros((5, 5))
     P0[:2, :2] = filter_variance(wind, grid, state=True)[-1]
     return TimeVaryingSystem(A, B, c, t0, P0)
+
+
+def mean_wind_response(vehicle: LaunchVehicle, wind: ShapingFilter, mean_wind, t, *,
+                       t0: float = 20.0, output: str = "bending_moment",
+                       method: str = "forward", rtol: float = 1e-10) -> np.ndarray:
+    """Response of an output to a deterministic wind profile, e.g. the mean wind (report
+    Appendix I: the mean of the output obeys the system driven by the mean input; section V,
+    the deterministic run of Fig. 32).
+
+    The profile v(h) is added to the filter's (zero-mean) wind state in the angle of attack,
+    alpha = phi - z'/V + (v_w + v(h(t)))/V, with the vehicle at rest at t0. So the response is
+    y(t1) = c_w(t1) v(t1) + int_t0^t1 lambda(t2)^T b_v(t2) v(t2) dt2, with b_v the wind
+    column of the vehicle rows and c_w the output's wind entry.
+
+    Parameters
+    ----------
+    vehicle : LaunchVehicle
+    wind : ShapingFilter
+        The filter of the random part (fixes the combined system's states).
+    mean_wind : callable
+        h [km] -> wind [m/s], e.g. `flightlib.wind_models.mean_wind_profile`.
+    t : array_like
+        Increasing output times [s], after t0.
+    t0 : float
+        Start time [s] (> 0).
+    output : str
+        As in `combined_system`.
+    method : {"forward", "adjoint"}
+        "forward": one forward integration of x' = A x + b_v v. "adjoint": one backward
+        adjoint run per output time and the weighting integral above.
+    rtol : float
+        Relative tolerance of `scipy.integrate.solve_ivp`.
+
+    Returns
+    -------
+    ndarray
+        The output at the times (units of the output).
+
+    See Also
+    --------
+    variance_adjoint : the variance about this mean, by the same adjoint runs.
+
+    Examples
+    --------
+    >>> from flightlib.wind_models import mean_wind_profile, truth_filter
+    >>> v, f = LaunchVehicle(), truth_filter()
+    >>> fw = mean_wind_response(v, f, mean_wind_profile, [60.0])
+    >>> ad = mean_wind_response(v, f, mean_wind_profile, [60.0], method="adjoint")
+    >>> bool(np.isclose(fw[0], ad[0], rtol=1e-6))
+    True
+    """
+    from ._validation import as_choice
+
+    if not callable(mean_wind):
+        raise TypeError(f"mean_wind must be a callable of altitude h [km], got "
+                        f"{type(mean_wind).__name__}")
+    system = combined_system(vehicle, wind, t0=t0, output=output)
+    tt = _times(t, system)
+    if np.any(np.diff(tt) <= 0):
+        raise ValueError("t must be strictly increasing")
+    method = as_choice(method, "method", ("forward", "adjoint"))
+    rtol = as_scalar(rtol, "rtol", positive=True)
+    traj = vehicle.trajectory
+
+    def v(s):
+        return float(np.asarray(mean_wind(float(traj._altitude(s))), dtype=float))
+
+    def b_v(s):
+        col = np.array(system.A(s)[:, 0], dtype=float)
+        col[:2] = 0.0                                  # the filter rows do not see the mean
+        return col
+
+    n = system.n_states
+    if method == "forward":
+        sol = solve_ivp(lambda s, x: np.asarray(system.A(s)) @ x + b_v(s) * v(s),
+                        (system.t0, tt[-1]), np.zeros(n), method="DOP853", rtol=rtol,
+                        atol=rtol * 1e-6, t_eval=tt)
+        x = sol.y
+        return np.array([system.c(s) @ x[:, k] + system.c(s)[0] * v(s)
+                         for k, s in enumerate(tt)])
+    out = []
+    for t1 in tt:
+        def rhs(s, z):
+            lam = z[:n]
+            return np.concatenate([-np.asarray(system.A(s)).T @ lam, [-(lam @ b_v(s)) * v(s)]])
+
+        z1 = np.concatenate([np.asarray(system.c(t1), dtype=float), [0.0]])
+        sol = solve_ivp(rhs, (t1, system.t0), z1, method="DOP853", rtol=rtol,
+                        atol=rtol * 1e-6 * max(1.0, np.abs(z1).max()))
+        out.append(sol.y[-1, -1] + system.c(t1)[0] * v(t1))
+    return np.array(out)
 
 
 # --------------------------------------------------------------------------------------------

@@ -13,8 +13,8 @@ from __future__ import annotations
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ._validation import as_array, as_flag, as_scalar
-from .wind_models import ShapingFilter, _check_filter, as_altitudes
+from ._validation import as_array, as_choice, as_flag, as_scalar
+from .wind_models import ShapingFilter, as_altitudes, as_shaping_filter
 
 __all__ = [
     "frozen_transfer_function", "frozen_spectrum", "frozen_variance", "system_function",
@@ -23,10 +23,7 @@ __all__ = [
 
 
 def _omega(omega):
-    w = np.atleast_1d(as_array(omega, "omega", ndim=(0, 1)))
-    if np.any(w < 0):
-        raise ValueError("omega must be zero or positive [rad/km]")
-    return w
+    return np.atleast_1d(as_array(omega, "omega", ndim=(0, 1), nonnegative=True))
 
 
 def frozen_transfer_function(filt: ShapingFilter, omega, h) -> np.ndarray:
@@ -47,6 +44,10 @@ def frozen_transfer_function(filt: ShapingFilter, omega, h) -> np.ndarray:
     ndarray, complex, shape (len(omega),) or (len(h), len(omega))
         [(m/s) km^1/2 per unit noise]; frequency along the last axis.
 
+    See Also
+    --------
+    system_function : Zadeh's system function, which the frozen one approximates.
+
     Examples
     --------
     >>> from flightlib.wind_models import truth_filter
@@ -55,7 +56,7 @@ def frozen_transfer_function(filt: ShapingFilter, omega, h) -> np.ndarray:
     >>> bool(np.isclose(frozen_transfer_function(f, 0.0, 8.0)[0], c["b0"] / c["a0"]))
     True
     """
-    _check_filter(filt)
+    as_shaping_filter(filt)
     w = _omega(omega)
     hh = as_array(h, "h", ndim=(0, 1))
     c = filt.coefficients(hh[..., None])
@@ -75,8 +76,13 @@ def frozen_spectrum(filt: ShapingFilter, omega, h) -> np.ndarray:
 
 def frozen_variance(filt: ShapingFilter, h) -> np.ndarray:
     """Stationary variance of the frozen filter, (b0^2/a0 + b1^2)/(2 a1) [(m/s)^2];
-    NaN where the frozen filter is unstable (a1 <= 0 or a0 <= 0, Routh, eq. (38))."""
-    _check_filter(filt)
+    NaN where the frozen filter is unstable (a1 <= 0 or a0 <= 0, Routh, eq. (38)).
+
+    See Also
+    --------
+    flightlib.wind_models.filter_variance : the true (nonstationary) variance.
+    """
+    as_shaping_filter(filt)
     c = filt.coefficients(as_array(h, "h", ndim=(0, 1)))
     with np.errstate(divide="ignore", invalid="ignore"):
         v = (c["b0"] ** 2 / c["a0"] + c["b1"] ** 2) / (2 * c["a1"])
@@ -109,6 +115,10 @@ def system_function(filt: ShapingFilter, omega, altitudes, *, initial: str = "ca
     ndarray, complex, shape (len(omega), len(altitudes))
         Altitude along the last axis.
 
+    See Also
+    --------
+    frozen_transfer_function : the coefficients frozen at one altitude.
+
     Examples
     --------
     >>> from flightlib.wind_models import truth_filter
@@ -117,9 +127,7 @@ def system_function(filt: ShapingFilter, omega, altitudes, *, initial: str = "ca
     >>> H.shape
     (2, 41)
     """
-    from ._validation import as_choice
-
-    _check_filter(filt)
+    as_shaping_filter(filt)
     w = _omega(omega)
     h = as_altitudes(altitudes, min_size=2)
     initial = as_choice(initial, "initial", ("causal", "frozen"))
@@ -127,7 +135,7 @@ def system_function(filt: ShapingFilter, omega, altitudes, *, initial: str = "ca
     k = w.size
 
     def rhs(s, z):
-        c = filt._coefficients(s)
+        c = filt.coefficients(s, check=False)
         Hr, dHr, Hi, dHi = z.reshape(4, k)
         ddHr = c["b0"] - c["a1"] * dHr + 2 * w * dHi - (c["a0"] - w**2) * Hr + c["a1"] * w * Hi
         ddHi = w * c["b1"] - c["a1"] * dHi - 2 * w * dHr - (c["a0"] - w**2) * Hi \
@@ -164,6 +172,10 @@ def euler_system_function(omega, t, a: float = 1.0, *, causal: bool = True) -> n
     a : float
         Coefficient (> 0).
 
+    See Also
+    --------
+    euler_system_function_numeric : the same from its differential equation.
+
     Examples
     --------
     >>> H = euler_system_function([2.0], 3.0)
@@ -190,7 +202,12 @@ def euler_system_function(omega, t, a: float = 1.0, *, causal: bool = True) -> n
 
 def euler_system_function_numeric(omega, t, a: float = 1.0, *, rtol: float = 1e-10):
     """The same system function from its differential equation (report eq. (26)):
-    dH/dt + (j omega + a/t) H = 1, started from the series H = t/(a + 1) near t = 0."""
+    dH/dt + (j omega + a/t) H = 1, started from the series H = t/(a + 1) near t = 0.
+
+    See Also
+    --------
+    euler_system_function : the closed form.
+    """
     w = _omega(omega)
     t_end = as_scalar(t, "t", positive=True)
     a = as_scalar(a, "a", positive=True)

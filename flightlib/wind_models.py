@@ -30,23 +30,45 @@ from scipy.integrate import solve_ivp
 from scipy.interpolate import CubicSpline
 from scipy.signal import savgol_filter
 
-from ._validation import as_array, as_flag, as_generator, as_int, as_scalar
+from ._validation import (
+    as_array,
+    as_flag,
+    as_generator,
+    as_increasing,
+    as_int,
+    as_scalar,
+    as_uniform_grid,
+)
 
 __all__ = [
-    "ShapingFilter", "EnsembleStatistics", "truth_filter", "filter_covariance",
-    "filter_variance", "step_transitions", "simulate_profiles", "ensemble_statistics",
-    "smooth_covariance", "synthesize_shaping_filter", "synthesize_from_covariance",
-    "Synthesis", "appendix3_functions", "appendix3_fit", "orthonormal_fit",
+    "ShapingFilter", "EnsembleStatistics", "truth_filter", "mean_wind_profile",
+    "as_shaping_filter", "filter_covariance", "filter_variance", "step_transitions",
+    "simulate_profiles", "ensemble_statistics", "smooth_covariance",
+    "synthesize_shaping_filter", "synthesize_from_covariance", "Synthesis",
+    "appendix3_functions", "appendix3_fit", "orthonormal_fit",
 ]
 
 
 def as_altitudes(altitudes, name: str = "altitudes", *, min_size: int = 3) -> np.ndarray:
     """A strictly increasing 1-D altitude grid [km] (not necessarily uniform)."""
-    h = as_array(altitudes, name, ndim=1, min_size=min_size)
-    if np.any(np.diff(h) <= 0):
-        raise ValueError(f"{name} must be strictly increasing, got steps from "
-                         f"{np.diff(h).min():.6g} km")
-    return h
+    return as_increasing(altitudes, name, min_size=min_size)
+
+
+def as_shaping_filter(filt, name: str = "filt") -> ShapingFilter:
+    """Return ``filt`` if it is a `ShapingFilter`, else raise a ``TypeError`` naming ``name``.
+
+    The other modules of the report's chapter (`flightlib.system_functions`,
+    `flightlib.adjoint`) check their filter argument with it.
+
+    Examples
+    --------
+    >>> as_shaping_filter(truth_filter()).altitudes.size
+    81
+    """
+    if not isinstance(filt, ShapingFilter):
+        raise TypeError(f"{name} must be a ShapingFilter (the shaping filter), got "
+                        f"{type(filt).__name__}")
+    return filt
 
 
 @dataclass(frozen=True, eq=False)
@@ -98,12 +120,14 @@ class ShapingFilter:
         spline = CubicSpline(self.altitudes, values)
         return spline, spline.derivative()
 
-    def coefficients(self, h) -> dict:
-        """a0, a1, b0, b1 and db1/dh at altitude(s) ``h`` [km] (clamped to the knot range)."""
-        return self._coefficients(as_array(h, "h"))
+    def coefficients(self, h, *, check: bool = True) -> dict:
+        """a0, a1, b0, b1 and db1/dh at altitude(s) ``h`` [km] (clamped to the knot range).
 
-    def _coefficients(self, h) -> dict:
-        """`coefficients` without the input check (the integrators call it many times)."""
+        ``check=False`` skips the input check: the fast path for integrators, which call this
+        at every step with altitudes they made themselves.
+        """
+        if as_flag(check, "check"):
+            h = as_array(h, "h")
         hh = np.clip(np.asarray(h, dtype=float), self.altitudes[0], self.altitudes[-1])
         spline, slope = self._spline
         v = spline(hh)
@@ -111,14 +135,13 @@ class ShapingFilter:
         out["db1"] = slope(hh)[..., 3]
         return out
 
-    def matrices(self, h):
+    def matrices(self, h, *, check: bool = True):
         """State matrices A(h) (shape (..., 2, 2)) and B(h) (shape (..., 2)) of the realization
-        x1 = y, x2 = y' - b1 x (notes F.5)."""
-        return self._matrices(as_array(h, "h"))
-
-    def _matrices(self, h):
-        """`matrices` without the input check (the integrators call it many times)."""
-        c = self._coefficients(h)
+        x1 = y, x2 = y' - b1 x. ``check=False`` is the integrators' fast path (see
+        `coefficients`)."""
+        if as_flag(check, "check"):
+            h = as_array(h, "h")
+        c = self.coefficients(h, check=False)
         shape = np.shape(c["a0"])
         A = np.zeros(shape + (2, 2))
         A[..., 0, 1] = 1.0
@@ -135,8 +158,13 @@ def truth_filter(n_knots: int = 81) -> ShapingFilter:
     built to have the features the report describes (section III): variance largest between 10
     and 11 km, correlation over several kilometres, coefficients varying with altitude:
 
-    a1(h) = 0.85 + 0.25 tanh((h - 8)/3) [1/km],  a0(h) = 0.45 + 0.15 cos(pi h/20) [1/km^2],
-    b1(h) = 3 + 11 exp(-((h - 10.5)/3.2)^2),  b0(h) = 0.25 b1(h) + 0.8 [(m/s)/km^(1/2), ...].
+    a1(h) = 0.9 + 0.2 tanh((h - 8)/3) [1/km],  a0(h) = 0.3 + 0.1 cos(pi h/20) [1/km^2],
+    b1(h) = 3 + 6 exp(-((h - 9)/3)^2) [(m/s) km^-1/2],
+    b0(h) = 1.8 + 7.2 exp(-((h - 8.6)/2.6)^2) [(m/s) km^-3/2],
+
+    sampled at ``n_knots`` points and joined by cubic splines. Its scales are not the report's:
+    a1 and a0 are 15-40 times what Appendix III (a1 = .021, a0 = .00684) and Table 1 imply, so
+    its winds decorrelate over a few km rather than tens of km (chapter 6 shows what changes).
 
     Parameters
     ----------
@@ -148,6 +176,17 @@ def truth_filter(n_knots: int = 81) -> ShapingFilter:
     >>> f = truth_filter()
     >>> f.altitudes[0], f.altitudes[-1]
     (np.float64(0.0), np.float64(20.0))
+
+    The formulas above are the code's, at the knots and between them (spline error < 1e-3):
+
+    >>> h = np.array([0.0, 5.0, 9.0, 10.5, 17.3])
+    >>> c = f.coefficients(h)
+    >>> formulas = {"a1": 0.9 + 0.2 * np.tanh((h - 8) / 3),
+    ...             "a0": 0.3 + 0.1 * np.cos(np.pi * h / 20),
+    ...             "b1": 3 + 6 * np.exp(-(((h - 9) / 3) ** 2)),
+    ...             "b0": 1.8 + 7.2 * np.exp(-(((h - 8.6) / 2.6) ** 2))}
+    >>> all(bool(np.allclose(c[k], v, rtol=1e-3)) for k, v in formulas.items())
+    True
     """
     n = as_int(n_knots, "n_knots", low=8)
     h = np.linspace(0.0, 20.0, n)
@@ -158,11 +197,39 @@ def truth_filter(n_knots: int = 81) -> ShapingFilter:
     return ShapingFilter(h, a0, a1, b0, b1)
 
 
-def _check_filter(filt):
-    if not isinstance(filt, ShapingFilter):
-        raise TypeError(f"filt must be a ShapingFilter (the shaping filter), got "
-                        f"{type(filt).__name__}")
-    return filt
+def mean_wind_profile(h, *, peak: float = 25.0, h_peak: float = 11.5,
+                      width: float = 4.0) -> np.ndarray:
+    """A documented mean east-west wind profile [m/s] for the simulated soundings.
+
+    The report's mean of the Cape Kennedy soundings (Figs. 4-5) is lost. This stand-in is a
+    jet-stream bump, V(h) = peak exp(-((h - h_peak)/width)^2), so that the mean
+    response of the vehicle (report Appendix I, Fig. 32) is exercised.
+
+    Parameters
+    ----------
+    h : array_like
+        Altitudes [km].
+    peak : float
+        Largest mean wind [m/s] (default 25).
+    h_peak : float
+        Altitude of the jet-stream maximum [km] (default 11.5).
+    width : float
+        Half-width [km] (> 0).
+
+    See Also
+    --------
+    simulate_profiles : adds this mean to the filter's zero-mean winds (``mean=``).
+
+    Examples
+    --------
+    >>> float(mean_wind_profile(11.5))
+    25.0
+    """
+    hh = as_array(h, "h")
+    peak = as_scalar(peak, "peak")
+    h_peak = as_scalar(h_peak, "h_peak")
+    width = as_scalar(width, "width", positive=True)
+    return peak * np.exp(-(((hh - h_peak) / width) ** 2))
 
 
 def step_transitions(filt: ShapingFilter, altitudes, *, rtol: float = 1e-10):
@@ -183,7 +250,7 @@ def step_transitions(filt: ShapingFilter, altitudes, *, rtol: float = 1e-10):
     >>> Phi.shape
     (2, 2, 2)
     """
-    _check_filter(filt)
+    as_shaping_filter(filt)
     h = as_altitudes(altitudes, min_size=2)
     rtol = as_scalar(rtol, "rtol", positive=True)
     h0, dh = h[:-1], np.diff(h)
@@ -191,7 +258,7 @@ def step_transitions(filt: ShapingFilter, altitudes, *, rtol: float = 1e-10):
 
     def rhs(s, z):
         z = z.reshape(k, 7)
-        A, B = filt._matrices(h0 + s * dh)
+        A, B = filt.matrices(h0 + s * dh, check=False)
         Phi = z[:, :4].reshape(k, 2, 2)
         P = np.stack([z[:, 4], z[:, 5], z[:, 5], z[:, 6]], axis=-1).reshape(k, 2, 2)
         dPhi = A @ Phi
@@ -245,13 +312,20 @@ def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False):
     ndarray
         sigma^2 [(m/s)^2], shape (m,) (or P, shape (m, 2, 2)).
 
+    See Also
+    --------
+    flightlib.turbulence.filter_variance : the stationary mean square of a time-invariant
+        filter (one number), not a profile over altitude.
+    flightlib.system_functions.frozen_variance : the stationary variance of the frozen filter.
+    filter_covariance : the whole covariance C(h1, h2).
+
     Examples
     --------
     >>> v = filter_variance(truth_filter(), np.linspace(0, 20, 41))
     >>> 10.0 <= float(np.linspace(0, 20, 41)[np.argmax(v)]) <= 11.0
     True
     """
-    _check_filter(filt)
+    as_shaping_filter(filt)
     h = as_altitudes(altitudes, min_size=2)
     state = as_flag(state, "state")
     P = _state_covariance(filt, h)
@@ -270,6 +344,10 @@ def filter_covariance(filt: ShapingFilter, altitudes) -> np.ndarray:
     ndarray, shape (m, m)
         Symmetric covariance [(m/s)^2].
 
+    See Also
+    --------
+    filter_variance : its diagonal alone, cheaper.
+
     Examples
     --------
     >>> h = np.linspace(0, 20, 81)
@@ -277,7 +355,7 @@ def filter_covariance(filt: ShapingFilter, altitudes) -> np.ndarray:
     >>> bool(np.allclose(C, C.T))
     True
     """
-    _check_filter(filt)
+    as_shaping_filter(filt)
     h = as_altitudes(altitudes, min_size=2)
     P = _state_covariance(filt, h)
     Phi, _ = step_transitions(filt, h)  # cheap: a second call for the same grid
@@ -291,12 +369,14 @@ def filter_covariance(filt: ShapingFilter, altitudes) -> np.ndarray:
     return np.tril(C) + np.tril(C, -1).T
 
 
-def simulate_profiles(filt: ShapingFilter, altitudes, n, rng=None) -> np.ndarray:
+def simulate_profiles(filt: ShapingFilter, altitudes, n, rng=None, *,
+                      mean=None) -> np.ndarray:
     """Wind profiles ("soundings") from the filter driven by white noise starting at h = 0.
 
     Exact discretization on the grid: x_k+1 = Phi_k x_k + L_k xi_k with L_k L_k^T = Q_k
     (`step_transitions`), so the ensemble has the filter's covariance at the grid points
-    whatever the spacing.
+    whatever the spacing. A deterministic mean profile may be added (report Appendix I: the
+    mean of the output obeys the equation driven by the mean input; here it is given directly).
 
     Parameters
     ----------
@@ -307,11 +387,17 @@ def simulate_profiles(filt: ShapingFilter, altitudes, n, rng=None) -> np.ndarray
         Number of profiles (>= 1).
     rng : int or numpy.random.Generator, optional
         Passed to `numpy.random.default_rng`.
+    mean : array_like, shape (m,), optional
+        Mean wind [m/s] at the altitudes (e.g. `mean_wind_profile`); zero if omitted.
 
     Returns
     -------
     ndarray, shape (n, m)
         Winds [m/s], altitude along the last axis.
+
+    See Also
+    --------
+    filter_covariance : the covariance this ensemble has (exactly, in expectation).
 
     Examples
     --------
@@ -319,13 +405,18 @@ def simulate_profiles(filt: ShapingFilter, altitudes, n, rng=None) -> np.ndarray
     >>> y.shape
     (5, 41)
     """
-    _check_filter(filt)
+    as_shaping_filter(filt)
     h = as_altitudes(altitudes, min_size=2)
     n = as_int(n, "n", low=1)
     if not np.isclose(h[0], filt.altitudes[0]):
         raise ValueError(f"altitudes must start at the filter's first knot "
                          f"{filt.altitudes[0]} km (the white noise starts there), got {h[0]}")
     rng = as_generator(rng)
+    if mean is not None:
+        mean = as_array(mean, "mean", ndim=1)
+        if mean.shape != h.shape:
+            raise ValueError(f"mean must have one value per altitude ({h.size}), got shape "
+                             f"{mean.shape}")
     Phi, Q = step_transitions(filt, h)
     # Cholesky of each 2x2 Q_k, written out so that a nearly singular Q_k stays finite.
     l11 = np.sqrt(np.maximum(Q[:, 0, 0], 0.0))
@@ -340,7 +431,7 @@ def simulate_profiles(filt: ShapingFilter, altitudes, n, rng=None) -> np.ndarray
         x[0] += l11[k] * xi[k, 0]
         x[1] += l21[k] * xi[k, 0] + l22[k] * xi[k, 1]
         out[:, k + 1] = x[0]
-    return out
+    return out if mean is None else out + mean
 
 
 @dataclass(frozen=True, eq=False)
@@ -461,8 +552,6 @@ def smooth_covariance(covariance, altitudes, *, window_km: float = 1.0,
     >>> bool(np.allclose(smooth_covariance(C, h), C, atol=0.05 * C.max()))
     True
     """
-    from ._validation import as_uniform_grid
-
     h = as_uniform_grid(altitudes, "altitudes", min_size=3)
     C = _as_covariance(covariance, h)
     width = as_scalar(window_km, "window_km", positive=True)
@@ -570,6 +659,59 @@ def _window_transitions(filt, h, w):
     return T
 
 
+def _regress_denominator(C, dh, w):
+    """Step 1 of method 1: a1(h), a0(h) by least squares over h1 < h of the covariance
+    equation d2C/dh2 = -a1 dC/dh - a0 C (D(p, h) C(h, h1) = 0 for h > h1, Appendix II).
+    Returns a1, a0, the valid mask, and the row derivatives D1, D2 that step 2 reuses."""
+    m = C.shape[0]
+    D1, D2 = _row_derivatives(C, dh)
+    i_idx, j_idx = np.indices((m, m))
+    below = (j_idx <= i_idx - 2) & (j_idx >= i_idx - w) & (j_idx >= 1)
+    a1, a0, ok = _lstsq2(-D1, -C, D2, below, min_points=max(4, w // 2))
+    return a1, a0, ok, D1
+
+
+def _regress_diagonal(C, D1, homogeneous, h, w):
+    """Step 2 of method 1: with Phi(tau, h) of the homogeneous equation of step 1, the
+    regressions C(tau, h) = P11 Phi11 + P21 Phi12 and dC(h, tau)/dh = (P21 + b1^2) Phi11 +
+    Q Phi12 over h < tau < h + window give the slopes of C on both sides of the diagonal;
+    their jump is b1^2 (Appendix III: dC/dh1|+ - dC/dh1|- = -b1^2).
+    Returns p11, p21, the slope on the far side (P21 + b1^2), q and the valid masks."""
+    m = h.size
+    T = _window_transitions(homogeneous, h, w)
+    d = np.arange(w + 1)
+    cols = np.minimum(np.arange(m)[:, None] + d, m - 1)
+    inside = (np.arange(m)[:, None] + d) <= m - 1
+    Cup = np.where(inside, C[cols, np.arange(m)[:, None]], np.nan)  # C(h_i+d, h_i)
+    p11, p21, ok_p = _lstsq2(T[..., 0, 0], T[..., 0, 1], Cup, inside)
+    # dC(h, tau)/dh at h = h_i, tau = h_i+d (d >= 2 keeps the stencil below tau)
+    Dlow = np.where(inside, D1[np.arange(m)[:, None], cols], np.nan)
+    far_slope, q, ok_q = _lstsq2(T[..., 0, 0], T[..., 0, 1], Dlow, inside & (d >= 2))
+    return p11, p21, far_slope, q, ok_p, ok_q
+
+
+def _integrate_b2(h, a0, a1, p21, q, b1):
+    """Step 3 of method 1: B2 = b0 - b1' - a1 b1 from the variance dynamics,
+    P22' = -2 a0 P21 - 2 a1 P22 + B2^2 with B2 = (Q - P22)/b1, P22(0) = 0, by solve_ivp.
+    On sampled data B2 is kept where the equation is stable (a1 + B2/b1 >= a1/10); exact
+    data never reach that limit."""
+    m = h.size
+    curves = CubicSpline(h, np.stack([a0, a1, p21, q, b1], axis=-1))
+
+    def b2_of(s, p22):
+        a0s, a1s, p21s, qs, b1s = curves(s)
+        return a0s, a1s, p21s, max((qs - p22) / b1s, -0.9 * a1s * b1s)
+
+    def rhs(s, z):
+        a0s, a1s, p21s, B2s = b2_of(s, z[0])
+        return [-2 * a0s * p21s - 2 * a1s * z[0] + B2s**2]
+
+    sol = solve_ivp(rhs, (h[0], h[-1]), [0.0], rtol=1e-8, atol=1e-8, t_eval=h)
+    if not sol.success or sol.y.shape[1] != m:
+        raise ArithmeticError(f"the b0 equation could not be integrated: {sol.message}")
+    return np.array([b2_of(s, z)[3] for s, z in zip(h, sol.y[0], strict=True)])
+
+
 def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
                                smooth_km: float | None = None, stable: bool = False,
                                iterate: bool = False) -> Synthesis:
@@ -604,6 +746,10 @@ def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
     -------
     Synthesis
 
+    See Also
+    --------
+    synthesize_shaping_filter : the same method on an ensemble of soundings (smoothing first).
+
     Examples
     --------
     >>> h = np.linspace(0, 20, 101)
@@ -612,8 +758,6 @@ def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
     >>> bool(abs(s.filter.coefficients(10.0)["a1"] / c["a1"] - 1) < 1e-3)
     True
     """
-    from ._validation import as_uniform_grid
-
     h = as_uniform_grid(altitudes, "altitudes", min_size=12)
     C = _as_covariance(covariance, h)
     L = as_scalar(window_km, "window_km", positive=True)
@@ -623,55 +767,28 @@ def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
     smooth = None if smooth_km is None else _odd(max(
         int(round(as_scalar(smooth_km, "smooth_km", positive=True) / dh)), 5))
 
-    def smoothed(v):
+    def smoothed(v, ok):
+        v = _fill(v, ok)
         return v if smooth is None or smooth >= m else savgol_filter(v, smooth, 2, mode="interp")
 
-    # 1. a1, a0 by regression below the diagonal (h > h1), D(p, h) C(h, h1) = 0.
-    D1, D2 = _row_derivatives(C, dh)
-    i_idx, j_idx = np.indices((m, m))
-    below = (j_idx <= i_idx - 2) & (j_idx >= i_idx - w) & (j_idx >= 1)
-    a1, a0, ok_a = _lstsq2(-D1, -C, D2, below, min_points=max(4, w // 2))
-    a1, a0 = smoothed(_fill(a1, ok_a)), smoothed(_fill(a0, ok_a))
+    a1, a0, ok_a, D1 = _regress_denominator(C, dh, w)
+    a1, a0 = smoothed(a1, ok_a), smoothed(a0, ok_a)
     clipped = np.zeros(m, dtype=bool)
     if stable:
         floor1, floor0 = 0.1 * abs(np.median(a1)), 0.1 * abs(np.median(a0))
         clipped = (a1 < floor1) | (a0 < floor0)
         a1, a0 = np.maximum(a1, floor1), np.maximum(a0, floor0)
 
-    # 2. regressions above the diagonal with the transition matrices of (a1, a0).
     homogeneous = ShapingFilter(h, a0, a1, np.zeros(m), np.zeros(m))
-    T = _window_transitions(homogeneous, h, w)
-    d = np.arange(w + 1)
-    cols = np.minimum(np.arange(m)[:, None] + d, m - 1)
-    inside = (np.arange(m)[:, None] + d) <= m - 1
-    Cup = np.where(inside, C[cols, np.arange(m)[:, None]], np.nan)  # C(h_i+d, h_i)
-    p11, p21, ok_p = _lstsq2(T[..., 0, 0], T[..., 0, 1], Cup, inside)
-    # dC(h, tau)/dh at h = h_i, tau = h_i+d (d >= 2 keeps the stencil below tau)
-    Dlow = np.where(inside, D1[np.arange(m)[:, None], cols], np.nan)
-    jump_side, q, ok_q = _lstsq2(T[..., 0, 0], T[..., 0, 1], Dlow, inside & (d >= 2))
+    p11, p21, far_slope, q, ok_p, ok_q = _regress_diagonal(C, D1, homogeneous, h, w)
     valid = ok_a & ok_p & ok_q
-    p11, p21 = smoothed(_fill(p11, ok_p)), smoothed(_fill(p21, ok_p))
-    jump_side, q = smoothed(_fill(jump_side, ok_q)), smoothed(_fill(q, ok_q))
-    b1_sq = jump_side - p21
+    p11, p21 = smoothed(p11, ok_p), smoothed(p21, ok_p)
+    far_slope, q = smoothed(far_slope, ok_q), smoothed(q, ok_q)
+    b1_sq = far_slope - p21
     b1 = np.sqrt(np.maximum(b1_sq, 1e-6 * np.max(np.abs(b1_sq))))
-
-    # 3. b0 from the Riccati equation of P22 (the variance dynamics). On sampled data B2 is
-    #    kept where the equation is stable (a1 + B2/b1 >= a1/10); exact data never reach it.
     b1 = np.maximum(b1, 0.05 * np.median(b1))
-    curves = CubicSpline(h, np.stack([a0, a1, p21, q, b1], axis=-1))
 
-    def b2_of(s, p22):
-        a0s, a1s, p21s, qs, b1s = curves(s)
-        return a0s, a1s, p21s, max((qs - p22) / b1s, -0.9 * a1s * b1s)
-
-    def rhs(s, z):
-        a0s, a1s, p21s, B2s = b2_of(s, z[0])
-        return [-2 * a0s * p21s - 2 * a1s * z[0] + B2s**2]
-
-    sol = solve_ivp(rhs, (h[0], h[-1]), [0.0], rtol=1e-8, atol=1e-8, t_eval=h)
-    if not sol.success or sol.y.shape[1] != m:
-        raise ArithmeticError(f"the b0 equation could not be integrated: {sol.message}")
-    B2 = np.array([b2_of(s, z)[3] for s, z in zip(h, sol.y[0], strict=True)])
+    B2 = _integrate_b2(h, a0, a1, p21, q, b1)
     if iterate:
         B2 = _iterate_b2(homogeneous, h, b1, B2, p11)
     db1 = CubicSpline(h, b1)(h, 1)
@@ -746,6 +863,10 @@ def synthesize_shaping_filter(profiles, altitudes, *, smooth_window_km: float = 
     iterate : bool
         Finish with the iteration on b0 that fits the variance (default True).
 
+    See Also
+    --------
+    synthesize_from_covariance : the method on a given covariance (no smoothing).
+
     Examples
     --------
     >>> h = np.linspace(0, 20, 101)
@@ -754,8 +875,6 @@ def synthesize_shaping_filter(profiles, altitudes, *, smooth_window_km: float = 
     >>> s.filter.a1.shape
     (101,)
     """
-    from ._validation import as_uniform_grid
-
     h = as_uniform_grid(altitudes, "altitudes", min_size=12)
     smooth_window_km = as_scalar(smooth_window_km, "smooth_window_km", positive=True)
     smooth_km = as_scalar(smooth_km, "smooth_km", positive=True)
@@ -784,6 +903,10 @@ def appendix3_functions(t, *, base: float = np.e, rate: float = 0.2, period: flo
     phi2 = base^(-rate t/period) [cos(pi t/period) - (rate/pi) sin(pi t/period)].
 
     As printed, base = e and rate = 0.2. Returns (phi1, phi2).
+
+    See Also
+    --------
+    orthonormal_fit : the same pair with alpha, beta fitted to a covariance.
     """
     tt = as_array(t, "t", ndim=(0, 1))
     base = as_scalar(base, "base", positive=True)
@@ -842,10 +965,12 @@ def orthonormal_fit(covariance, altitudes, *, h_range=(4.0, 14.0), step_km: floa
         alpha, beta [1/km], a1 [1/km], a0 [1/km^2], and the misfit relative to the covariance:
         ``rms`` (root mean square over the fitted points) and ``typical`` (median |error| /
         |C| where |C| exceeds a tenth of its largest value).
+
+    See Also
+    --------
+    appendix3_functions : the report's printed pair.
     """
     from scipy.optimize import minimize
-
-    from ._validation import as_uniform_grid
 
     h = as_uniform_grid(altitudes, "altitudes", min_size=12)
     C = _as_covariance(covariance, h)
