@@ -129,3 +129,42 @@ def test_bad_input(vehicle_system):
         ad.combined_system(ad.LaunchVehicle(), wm.truth_filter(), output="thrust")
     with pytest.raises(ValueError, match="cross_correlation"):
         ad.optimal_weighting_function([1.0, 0.0], [1.0], 0.1)
+
+
+def test_mean_wind_response_forward_equals_adjoint_and_is_linear():
+    # Appendix I / section V: the mean load is the response to the mean wind. One forward run
+    # and the adjoint weighting integral must agree (both at rtol 1e-10; 1e-7 is the margin),
+    # and the response is linear in the profile.
+    v, f = ad.LaunchVehicle(k_accel=0.001), wm.truth_filter()
+    t = [40.0, 70.0]
+    fw = ad.mean_wind_response(v, f, wm.mean_wind_profile, t)
+    adj = ad.mean_wind_response(v, f, wm.mean_wind_profile, t, method="adjoint")
+    assert np.allclose(fw, adj, rtol=1e-7)
+    double = ad.mean_wind_response(v, f, lambda h: 2 * wm.mean_wind_profile(h), t)
+    assert np.allclose(double, 2 * fw, rtol=1e-8)
+    zero = ad.mean_wind_response(v, f, lambda h: 0.0 * h, t)
+    assert np.all(zero == 0.0)
+    with pytest.raises(TypeError, match="mean_wind"):
+        ad.mean_wind_response(v, f, 3.0, t)
+
+
+def test_accelerometer_feedback_closes_its_algebraic_loop():
+    # beta = k_phi phi + k_rate phi' + k_accel z'' with z'' = g_phi phi + g_beta beta +
+    # g_alpha alpha: the drift-acceleration row of A must satisfy both at once.
+    veh = ad.LaunchVehicle(k_accel=0.002)
+    s = ad.combined_system(veh, wm.truth_filter())
+    t = 60.0
+    x = np.random.default_rng(4).normal(size=5)
+    zdd = (s.A(t) @ x)[4]
+    k = veh.coefficients(t)
+    alpha = x[2] - x[4] / k["V"] + x[0] / k["V"]
+    beta = veh.k_phi * x[2] + veh.k_rate * x[3] + veh.k_accel * zdd
+    assert zdd == pytest.approx(k["g_phi"] * x[2] + k["g_beta"] * beta + k["g_alpha"] * alpha,
+                                rel=1e-12)
+    # k_accel = 0 is the attitude-and-rate law
+    s0 = ad.combined_system(ad.LaunchVehicle(), wm.truth_filter())
+    s1 = ad.combined_system(ad.LaunchVehicle(k_accel=0.0), wm.truth_filter())
+    assert np.array_equal(s0.A(t), s1.A(t))
+    with pytest.raises(ValueError, match="k_accel"):
+        bad = ad.LaunchVehicle(k_accel=1 / k["g_beta"])
+        ad.combined_system(bad, wm.truth_filter()).A(t)

@@ -501,17 +501,23 @@ add(wm.ShapingFilter,
          b0=np.full(6, 2.0), b1=np.full(6, 3.0)),
     ndim={k: (1,) for k in ("altitudes", "a0", "a1", "b0", "b1")},
     matched=tuple((k, "altitudes") for k in ("a0", "a1", "b0", "b1")))
-add(_truth.coefficients, dict(h=np.array([2.0, 8.0])), id="wind_models.ShapingFilter.coefficients")
-add(_truth.matrices, dict(h=np.array([2.0, 8.0])), id="wind_models.ShapingFilter.matrices")
+add(_truth.coefficients, dict(h=np.array([2.0, 8.0]), check=True),
+    id="wind_models.ShapingFilter.coefficients")
+add(_truth.matrices, dict(h=np.array([2.0, 8.0]), check=True),
+    id="wind_models.ShapingFilter.matrices")
 add(wm.truth_filter, dict(n_knots=21), positive=("n_knots",))
+add(wm.as_shaping_filter, dict(filt=_truth, name="filt"), text=("name",))
+add(wm.mean_wind_profile, dict(h=np.array([2.0, 11.5]), peak=25.0, h_peak=11.5, width=4.0),
+    positive=("width",))   # h [km], peak wind and its altitude of either sign
 _h_wm = np.linspace(0.0, 4.0, 5)
 add(wm.filter_covariance, dict(filt=_truth, altitudes=_h_wm), ndim={"altitudes": (1,)})
 add(wm.filter_variance, dict(filt=_truth, altitudes=_h_wm, state=True),
     ndim={"altitudes": (1,)})
 add(wm.step_transitions, dict(filt=_truth, altitudes=_h_wm, rtol=1e-8),
     ndim={"altitudes": (1,)}, positive=("rtol",))
-add(wm.simulate_profiles, dict(filt=_truth, altitudes=_h_wm, n=3, rng=1),
-    ndim={"altitudes": (1,)}, positive=("n",), allow={"rng": {"array"}})  # an int array seeds
+add(wm.simulate_profiles, dict(filt=_truth, altitudes=_h_wm, n=3, rng=1, mean=np.ones(5)),
+    ndim={"altitudes": (1,), "mean": (1,)}, positive=("n",), matched=(("mean", "altitudes"),),
+    allow={"rng": {"array"}})  # an int array seeds
 _h_syn = np.linspace(0.0, 20.0, 21)
 _y_syn = wm.simulate_profiles(_truth, _h_syn, 40, rng=1)
 add(wm.ensemble_statistics, dict(profiles=_y_syn, altitudes=_h_syn),
@@ -584,6 +590,10 @@ add(ad.LaunchVehicle().coefficients, dict(t=40.0), nonnegative=("t",),
 add(ad.combined_system,
     dict(vehicle=ad.LaunchVehicle(), wind=_truth, t0=20.0, output="angle_of_attack"),
     positive=("t0",))
+add(ad.mean_wind_response,
+    dict(vehicle=ad.LaunchVehicle(), wind=_truth, mean_wind=wm.mean_wind_profile,
+         t=np.array([30.0]), t0=20.0, output="wind", method="adjoint", rtol=1e-6),
+    positive=("t", "t0", "rtol"), ndim={"t": (0, 1)})
 add(ad.optimal_weighting_function,
     dict(autocorrelation=np.array([20.0, 1.0, 0.0]),
          cross_correlation=np.array([1.0, 0.5, 0.25]), dt=0.1),

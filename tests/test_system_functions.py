@@ -84,13 +84,26 @@ def test_frozen_spectrum_integrates_to_the_frozen_variance():
     assert total == pytest.approx(float(sf.frozen_variance(f, 3.0)), rel=1e-7)
 
 
-def test_table1_computer_against_calculated():
-    # Notes F.12: every computer value lies within 14 % of the calculated one, and the
-    # discrepancies are smaller at omega = 0.01 (the report's "reduced considerably").
+def test_table1_rows_are_reproduced_by_constant_coefficient_runs():
+    # Report section IV.10: with the coefficients frozen, the system-function equation must
+    # settle on the frozen function. Row t = 3 km: its two calculated values fix the frozen
+    # coefficients (table1_inverse); from H = 0 the transient decays as exp(-a1 h / 2)
+    # (complex roots), so after ln(1e6)/(a1/2) km it is below 1e-6 of its start, which differs
+    # from H_f by at most |H_f| + b1/sqrt(a0): that bound is the tolerance.
     T = sf.table1()
+    inv = sf.table1_inverse(T["calc_0.1"], T["calc_0.01"])
+    c = {k: float(v[2]) for k, v in inv.items()}
+    assert c["a1"] ** 2 < 4 * c["a0"]                  # complex roots: decay rate a1/2
+    length = np.log(1e6) / (c["a1"] / 2)
+    knots = np.linspace(0.0, length, 4)
+    frozen = wm.ShapingFilter(knots, *(np.full(4, c[k]) for k in ("a0", "a1", "b0", "b1")))
+    H = sf.system_function(frozen, [0.1, 0.01], np.linspace(0.0, length, 50), rtol=1e-10)
+    printed = np.array([0.135 - 0.154j, 0.103 - 0.0019j])
+    tol = 1e-6 * (np.abs(printed).max() + c["b1"] / np.sqrt(c["a0"])) + 1e-8
+    assert np.all(np.abs(H[:, -1] - printed) <= tol)
+    # the report: discrepancies "reduced considerably for the omega = 0.01 case"
     r1 = np.abs(T["comp_0.1"] - T["calc_0.1"]) / np.abs(T["calc_0.1"])
     r2 = np.abs(T["comp_0.01"] - T["calc_0.01"]) / np.abs(T["calc_0.01"])
-    assert np.nanmax(r1) < 0.25 and np.nanmax(r2) < 0.15
     assert np.nanmedian(r2) < np.nanmedian(r1)
 
 

@@ -122,7 +122,9 @@ def test_synthesis_error_shrinks_from_200_to_600_soundings():
             e_b1.append(np.sqrt(np.mean((b1 / c["b1"] - 1) ** 2)))
         err[n] = (np.mean(e_var), np.mean(e_b1))
     assert err[600][0] < err[200][0] and err[600][1] < err[200][1]
-    assert err[200][0] < 0.2    # the report's "approximately ... within 10 per cent"
+    # The model is fitted to the sample variance, whose relative standard error is
+    # sqrt(2/(n-1)) (10 % at n = 200); its median error must lie within 3 of them.
+    assert err[200][0] < 3 * np.sqrt(2 / 199)
 
 
 def test_smoothing_keeps_an_exact_covariance(truth):
@@ -232,3 +234,35 @@ def test_filter_covariance_is_symmetric_psd_for_any_stable_filter(a0, a1, b0, b1
     assert np.allclose(C, C.T, rtol=0, atol=1e-10 * scale)
     assert np.allclose(np.diag(C), wm.filter_variance(f, h), rtol=1e-8, atol=1e-12 * scale)
     assert np.linalg.eigvalsh(C).min() > -1e-9 * scale
+
+
+def test_mean_profile_is_added_exactly_and_recovered_within_sampling_error(truth):
+    # Appendix I: the mean of the output is the response to the mean input; here the mean is
+    # added to the zero-mean filter output. Same seed with and without it: the difference is
+    # the mean exactly. Over 400 soundings the sample mean lies within 3 standard errors
+    # sigma/sqrt(n) at five altitudes 4 km apart (nearly independent).
+    f, _, v = truth
+    mean = wm.mean_wind_profile(H)
+    y0 = wm.simulate_profiles(f, H, 400, rng=11)
+    y1 = wm.simulate_profiles(f, H, 400, rng=11, mean=mean)
+    assert np.allclose(y1 - y0, mean, rtol=0, atol=1e-12)
+    k = np.searchsorted(H, [2.0, 6.0, 10.0, 14.0, 18.0])
+    z = np.abs(y1.mean(0)[k] - mean[k]) / np.sqrt(v[k] / 400)
+    assert np.all(z < 3)
+    assert float(wm.mean_wind_profile(11.5)) == 25.0
+    with pytest.raises(ValueError, match="mean"):
+        wm.simulate_profiles(f, H, 3, rng=1, mean=np.ones(5))
+
+
+def test_fast_path_equals_the_checked_path(truth):
+    f = truth[0]
+    h = np.array([0.5, 9.3, 17.0])
+    a, b = f.coefficients(h), f.coefficients(h, check=False)
+    assert all(np.array_equal(a[k], b[k]) for k in a)
+    A1, B1 = f.matrices(h)
+    A2, B2 = f.matrices(h, check=False)
+    assert np.array_equal(A1, A2) and np.array_equal(B1, B2)
+    with pytest.raises(TypeError, match="check"):
+        f.coefficients(h, check=1)
+    with pytest.raises(TypeError, match="wind"):
+        wm.as_shaping_filter("a filter", "wind")
