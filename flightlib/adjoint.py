@@ -631,7 +631,12 @@ def mean_wind_response(vehicle: LaunchVehicle, wind: ShapingFilter, mean_wind, t
     traj = vehicle.trajectory
 
     def v(s):
-        return float(np.asarray(mean_wind(float(traj._altitude(s))), dtype=float))
+        h = float(traj._altitude(s))
+        value = np.asarray(mean_wind(h), dtype=float)
+        if value.size != 1 or not np.isfinite(value).all():
+            raise ValueError(f"mean_wind must return one finite wind [m/s] per altitude, got "
+                             f"{value!r} at h = {h:.3f} km")
+        return float(value.reshape(()))
 
     def b_v(s):
         col = np.array(system.A(s)[:, 0], dtype=float)

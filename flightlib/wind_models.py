@@ -65,6 +65,8 @@ def as_shaping_filter(filt, name: str = "filt") -> ShapingFilter:
     >>> as_shaping_filter(truth_filter()).altitudes.size
     81
     """
+    if not isinstance(name, str) or not name:
+        raise TypeError(f"name must be a non-empty string (the argument's name), got {name!r}")
     if not isinstance(filt, ShapingFilter):
         raise TypeError(f"{name} must be a ShapingFilter (the shaping filter), got "
                         f"{type(filt).__name__}")
