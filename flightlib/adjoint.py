@@ -27,7 +27,15 @@ import numpy as np
 from scipy.integrate import solve_ivp
 from scipy.linalg import expm, solve_toeplitz
 
-from ._validation import as_array, as_flag, as_generator, as_int, as_scalar, as_square_matrix
+from ._validation import (
+    as_array,
+    as_flag,
+    as_generator,
+    as_increasing,
+    as_int,
+    as_scalar,
+    as_square_matrix,
+)
 from .wind_models import ShapingFilter, as_shaping_filter, filter_variance
 
 __all__ = [
@@ -100,9 +108,10 @@ def _check_system(system):
     return system
 
 
-def _times(t, system, name="t"):
-    tt = as_array(t, name, ndim=(0, 1))
-    tt = np.atleast_1d(tt)
+def _times(t, system, name="t", *, increasing=False):
+    tt = np.atleast_1d(as_array(t, name, ndim=(0, 1)))
+    if increasing:
+        as_increasing(tt, name, min_size=1)
     if np.any(tt <= system.t0):
         raise ValueError(f"{name} must be later than t0 = {system.t0} s, got {tt.min()}")
     return tt
@@ -136,9 +145,7 @@ def variance_forward(system: TimeVaryingSystem, t, *, rtol: float = 1e-10,
     variance_monte_carlo : the same by simulation.
     """
     _check_system(system)
-    tt = _times(t, system)
-    if np.any(np.diff(tt) <= 0):
-        raise ValueError("t must be strictly increasing")
+    tt = _times(t, system, increasing=True)
     rtol = as_scalar(rtol, "rtol", positive=True)
     state = as_flag(state, "state")
     n = system.n_states
@@ -363,11 +370,7 @@ class AscentTrajectory:
 
     @staticmethod
     def _t(t) -> np.ndarray:
-        tt = as_array(t, "t")
-        if np.any(tt < 0):
-            raise ValueError(f"t must be zero or positive (time from lift-off) [s], got "
-                             f"{tt.min()}")
-        return tt
+        return as_array(t, "t", nonnegative=True)          # time from lift-off [s]
 
     def altitude(self, t):
         """h(t) [km]."""
@@ -623,9 +626,7 @@ def mean_wind_response(vehicle: LaunchVehicle, wind: ShapingFilter, mean_wind, t
         raise TypeError(f"mean_wind must be a callable of altitude h [km], got "
                         f"{type(mean_wind).__name__}")
     system = combined_system(vehicle, wind, t0=t0, output=output)
-    tt = _times(t, system)
-    if np.any(np.diff(tt) <= 0):
-        raise ValueError("t must be strictly increasing")
+    tt = _times(t, system, increasing=True)
     method = as_choice(method, "method", ("forward", "adjoint"))
     rtol = as_scalar(rtol, "rtol", positive=True)
     traj = vehicle.trajectory
