@@ -1,0 +1,89 @@
+"""flightlib installs from a clean archive: the wheel of ``git archive HEAD`` holds every module.
+
+The wheel is built from the committed tree (not the working copy), installed without
+dependencies into a scratch folder, and every module and every explorer is imported from there
+in a fresh interpreter whose path has the scratch folder first and not the checkout.
+"""
+
+from __future__ import annotations
+
+import io
+import json
+import subprocess
+import sys
+import tarfile
+import zipfile
+
+import pytest
+
+from tests.conftest import ROOT
+
+pytestmark = pytest.mark.slow
+
+_IMPORT_ALL = """
+import importlib, json, pkgutil, sys
+scratch = sys.argv[1]
+sys.path.insert(0, scratch)
+import flightlib
+from flightlib import explorers
+modules = ["flightlib"] + [m.name for m in pkgutil.walk_packages(flightlib.__path__, "flightlib.")]
+files = {name: importlib.import_module(name).__file__ for name in modules}
+print(json.dumps({"files": files,
+                  "explorers": [c.__module__ + "." + c.__name__ for c in explorers.all_explorers()],
+                  "path": sys.path}))
+"""
+
+
+def _git(*args: str) -> bytes:
+    return subprocess.run(["git", *args], cwd=ROOT, capture_output=True, check=True).stdout
+
+
+def _committed_modules() -> list[str]:
+    names = _git("ls-files", "flightlib").decode().split()
+    return sorted(n[:-3].removesuffix("/__init__").replace("/", ".") for n in names
+                  if n.endswith(".py"))
+
+
+@pytest.fixture(scope="module")
+def installed(tmp_path_factory):
+    """The wheel built from HEAD's archive, and the scratch folder it was installed into."""
+    src = tmp_path_factory.mktemp("archive")
+    with tarfile.open(fileobj=io.BytesIO(_git("archive", "--format=tar", "HEAD"))) as tar:
+        tar.extractall(src, filter="data")
+    dist, scratch = tmp_path_factory.mktemp("dist"), tmp_path_factory.mktemp("scratch")
+    pip = [sys.executable, "-m", "pip", "--disable-pip-version-check", "-q"]
+    built = subprocess.run([*pip, "wheel", "--no-deps", "-w", str(dist), str(src)],
+                           capture_output=True, text=True)
+    assert built.returncode == 0, f"pip wheel failed:\n{built.stderr[-3000:]}"
+    assert "deprecated" not in built.stderr.lower(), f"the build warns:\n{built.stderr[-3000:]}"
+    (wheel,) = dist.glob("flightlib-*.whl")
+    done = subprocess.run([*pip, "install", "--no-deps", "--no-index", "--target", str(scratch),
+                           str(wheel)], capture_output=True, text=True)
+    assert done.returncode == 0, f"pip install --target failed:\n{done.stderr[-3000:]}"
+    return wheel, scratch
+
+
+def test_wheel_holds_every_committed_module(installed):
+    wheel, _ = installed
+    with zipfile.ZipFile(wheel) as zf:
+        in_wheel = {n[:-3].removesuffix("/__init__").replace("/", ".") for n in zf.namelist()
+                    if n.endswith(".py")}
+    missing = sorted(set(_committed_modules()) - in_wheel)
+    assert not missing, f"the wheel lacks {missing}"
+    assert not {n for n in in_wheel if not n.startswith("flightlib")}, (
+        f"the wheel installs more than flightlib: {sorted(in_wheel)}")
+
+
+def test_every_module_and_explorer_imports_from_the_installed_wheel(installed):
+    _, scratch = installed
+    # -I: no PYTHONPATH, no user site, and neither the current folder nor the script's on the
+    # path; cwd is the scratch folder, so the checkout is nowhere on sys.path.
+    done = subprocess.run([sys.executable, "-I", "-c", _IMPORT_ALL, str(scratch)], cwd=scratch,
+                          capture_output=True, text=True, env={"MPLBACKEND": "Agg"})
+    assert done.returncode == 0, f"import from the wheel failed:\n{done.stderr[-3000:]}"
+    found = json.loads(done.stdout)
+    assert not any(str(ROOT) == p or p.startswith(f"{ROOT}/flightlib") for p in found["path"])
+    assert sorted(found["files"]) == _committed_modules()
+    outside = {m: f for m, f in found["files"].items() if not f.startswith(str(scratch))}
+    assert not outside, f"imported from outside the installed wheel: {outside}"
+    assert len(found["explorers"]) >= 6, f"explorers found: {found['explorers']}"
