@@ -6,17 +6,17 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 BUILD := build
-NBDIR := $(BUILD)/nbval
 CHAPTERS := $(sort $(wildcard chapters/*.md))
 
-.PHONY: help venv book test unit nbval second-run browser lab bench lint clean
+.PHONY: help venv book test preflight unit nbval browser lab bench lint canonical clean
 
 help:
 	@echo "make book   execute every chapter and build the HTML book ($(BUILD)/_build/html/index.html)"
-	@echo "make test   unit tests, then every chapter executed by nbval"
+	@echo "make test   lint, unit tests, the book, nbval against the book, the browser test"
 	@echo "make lab    JupyterLab with the chapters opening as notebooks"
 	@echo "make bench  run benchmarks/ and print their figures"
-	@echo "make lint   ruff over flightlib, tests and benchmarks"
+	@echo "make lint   ruff over flightlib, tests, benchmarks, book and the chapters' code"
+	@echo "make canonical  rewrite the chapters in jupytext's canonical form (what Lab saves)"
 
 venv: $(STAMP)
 
@@ -30,59 +30,62 @@ $(STAMP): environment.txt pyproject.toml
 # of the es5 bundle that the CHTML output needs, copied from the pinned PyPI package.
 MATHJAX := $(BUILD)/mathjax/es5/tex-mml-chtml.js
 $(MATHJAX): $(STAMP)
-	$(BIN)/python -m tests.notebooks mathjax $(BUILD)/mathjax/es5
+	$(BIN)/python -m book.tooling mathjax $(BUILD)/mathjax/es5
 
 book: $(STAMP) $(MATHJAX)
 	@start=$$(date +%s); \
-	$(BIN)/python -m tests.notebooks cache-guard $(BUILD)/.jupyter_cache $(BUILD)/_build && \
+	$(BIN)/python -m book.tooling cache-guard $(BUILD)/.jupyter_cache $(BUILD)/_build && \
 	$(BIN)/jupyter-book build . --config book/_config.yml --toc _toc.yml \
 	    --path-output $(BUILD) -W -n --keep-going || exit $$?; \
 	echo "Book: $(CURDIR)/$(BUILD)/_build/html/index.html"; \
 	echo "make book took $$(( $$(date +%s) - start )) s"
 
-# The test command: lint and unit tests, every chapter under nbval, the book, a second
-# execution of every chapter, then the built book opened in headless chromium and its
-# executed chapters checked (tests/test_browser.py, tests/test_executed_chapters.py).
-# The stages run one after another: with two Jupyter kernels running at once, a kernel was
-# seen to go idle with its client still waiting for a reply (a hang until the cell timeout).
-test: $(STAMP)
+# The test command, in stages that run one after another (with two Jupyter kernels running at
+# once, a kernel was seen to go idle with its client still waiting for a reply: a hang until the
+# cell timeout). Each chapter is executed twice: once by the book build, once by nbval, which
+# compares every output with the book's (the determinism test).
+#   preflight  what the machine needs besides the venv (Chromium), before anything is spent
+#   lint       ruff over the library, tests, benchmarks, book tooling and the chapters' code cells
+#   unit       pytest: everything that needs no built book
+#   book       the book build, executing every chapter (jupyter-cache keeps it between runs)
+#   nbval      every chapter executed again by nbval, outputs compared with the book's
+#   browser    tests of the built book: its executed notebooks, then the pages in Chromium
+test: preflight $(STAMP)
+	$(MAKE) --no-print-directory lint
 	$(MAKE) --no-print-directory unit
-	$(MAKE) --no-print-directory nbval
 	$(MAKE) --no-print-directory book
-	$(MAKE) --no-print-directory second-run
-	FLIGHTLIB_SECOND_RUN=$(CURDIR)/$(BUILD)/second-run $(MAKE) --no-print-directory browser
+	$(MAKE) --no-print-directory nbval
+	$(MAKE) --no-print-directory browser
 
-# A second, independent execution of every chapter, for the determinism test.
-second-run: $(STAMP)
-	@rm -rf $(BUILD)/second-run
-	FLIGHTLIB_LEDGER_DIR=$(CURDIR)/$(BUILD)/second-run/ledger \
-	    $(BIN)/python -m tests.notebooks execute-all $(BUILD)/second-run $(CHAPTERS)
+# stdlib only, so it runs with the system python before the venv is made
+preflight:
+	@$(PYTHON) -m book.tooling preflight
 
 unit: $(STAMP)
-	$(BIN)/ruff check flightlib tests benchmarks book/_ext
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser"
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book"
 
 browser: $(STAMP)
-	$(BIN)/python -m pytest tests/test_browser.py tests/test_executed_chapters.py -m browser \
-	    -p no:cacheprovider
+	$(BIN)/python -m pytest tests -m "book or browser" -p no:cacheprovider
 
-# Each chapter is converted by jupytext into $(NBDIR) and executed cell by cell by nbval.
+# After `make book`: the book's executed notebooks are copied to $(BUILD)/nbval, executed again by nbval
+# and every output compared (sanitized by book/nbval-sanitize.cfg; see book/tooling.py).
 nbval: $(STAMP)
-	@rm -rf $(NBDIR) && mkdir -p $(NBDIR)
-	$(BIN)/python -m tests.notebooks convert $(NBDIR) $(CHAPTERS)
-	cd $(NBDIR) && ../../$(BIN)/python -m pytest --nbval-lax --nbval-current-env \
-	    --nbval-cell-timeout=300 -p no:cacheprovider -o addopts="" -o filterwarnings="" \
-	    --rootdir=. *.ipynb
+	$(BIN)/python -m book.tooling compare $(CHAPTERS)
 
 lab: $(STAMP)
-	$(BIN)/python -m tests.notebooks lab-settings $(VENV)
+	$(BIN)/python -m book.tooling lab-settings $(VENV)
 	$(BIN)/jupyter lab --notebook-dir=.
 
 bench: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
 
+# ruff over the Python and over each chapter's code cells (jupytext copies in $(BUILD)/lint)
 lint: $(STAMP)
-	$(BIN)/ruff check flightlib tests benchmarks book/_ext
+	$(BIN)/ruff check flightlib tests benchmarks book
+	$(BIN)/python -m book.tooling lint $(CHAPTERS)
+
+canonical: $(STAMP)
+	$(BIN)/python -m book.tooling canonical $(CHAPTERS)
 
 clean:
 	rm -rf $(BUILD) .jupyter_cache

@@ -31,15 +31,15 @@ def best_of(fn, repeat: int = 5):
 
 
 def chapter_seconds(path: Path) -> float:
-    """Seconds to execute a MyST chapter in a fresh kernel (jupytext -> nbclient)."""
-    import jupytext
-    import nbclient
+    """Seconds to execute a MyST chapter in a fresh kernel, kernel start included.
 
-    nb = jupytext.read(path, fmt="md:myst")
-    client = nbclient.NotebookClient(nb, timeout=900, kernel_name="python3",
-                                     resources={"metadata": {"path": str(Path(path).parent)}})
+    The chapter runs through the book's own tooling (``book.tooling.execute``), the same
+    conversion and kernel the Makefile uses.
+    """
+    from book import tooling
+
     t0 = time.perf_counter()
-    client.execute()
+    tooling.execute(Path(path).resolve())
     return time.perf_counter() - t0
 
 

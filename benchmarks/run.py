@@ -31,7 +31,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 
 from _timing import chapter_seconds, explorer_updates  # noqa: E402
 
-#: Execution-time targets of the chapters [s], from their issues.
+#: Execution-time targets of the chapters [s].
 CHAPTER_TARGETS = {
     "01-transforms": 15.0,
     "02-random-processes": 20.0,
@@ -113,7 +113,7 @@ def bench_book() -> None:
         for part in ("book", "chapters"):
             shutil.copytree(ROOT / part, src / part)
         shutil.copy2(ROOT / "_toc.yml", src / "_toc.yml")
-        subprocess.run([sys.executable, "-m", "tests.notebooks", "mathjax",
+        subprocess.run([sys.executable, "-m", "book.tooling", "mathjax",
                         str(src / "build" / "mathjax" / "es5")], cwd=ROOT, check=True,
                        capture_output=True)
         cmd = [str(Path(sys.executable).parent / "jupyter-book"), "build", str(src),

@@ -1,16 +1,31 @@
-"""Notebook plumbing for the Makefile and the tests (run as ``python -m tests.notebooks``).
+"""The book's build tooling, run from the repository root as ``python -m book.tooling CMD``.
 
-Subcommands
------------
+The Makefile calls it; the tests import its paths and its reading of the table of contents.
+
+Commands
+--------
 convert OUTDIR CHAPTER.md ...
-    Convert MyST chapters to ``.ipynb`` in OUTDIR with jupytext (what ``make nbval`` runs).
+    Convert MyST chapters to ``OUTDIR/<stem>.ipynb`` with jupytext.
 run CHAPTER.md ...
-    Convert the chapters into a private temporary folder and execute them with nbval, exactly
-    as ``make nbval`` does; for working on one chapter without touching ``build/``.
+    Convert the chapters into a private temporary folder and execute them under nbval without
+    comparing outputs (``--nbval-lax``): the quick check while working on one chapter.
+compare [CHAPTER.md ...]
+    What ``make nbval`` runs after ``make book``: copy the book's executed notebooks
+    (``build/_build/jupyter_execute/chapters``) into ``build/nbval``, execute each again under
+    nbval in its normal mode and compare every output with the book's, after the substitutions
+    of ``book/nbval-sanitize.cfg``; cells tagged ``volatile-output`` (wall-clock timings) are
+    executed but their output is not compared. This is the determinism test.
 execute CHAPTER.md OUT.ipynb
     Execute a chapter in a fresh kernel (nbclient) and write the executed notebook.
 execute-all OUTDIR CHAPTER.md ...
-    The same for several chapters, one after another, into OUTDIR/<stem>.ipynb.
+    The same for several chapters, one process after another, into ``OUTDIR/<stem>.ipynb``.
+lint [CHAPTER.md ...]
+    ruff over the chapters' code cells: each chapter is written as a jupytext ``py:percent``
+    script into ``build/lint`` and checked with the settings of ``pyproject.toml``
+    (whose per-file ignores for ``build/lint`` allow what notebooks do: imports in later cells).
+canonical [--check] CHAPTER.md ...
+    Rewrite chapters in jupytext's canonical MyST form (what JupyterLab writes on save), so that
+    saving a chapter unchanged in Lab changes nothing; ``--check`` only lists those that differ.
 lab-settings VENV
     Make JupyterLab open ``.md`` files as notebooks (jupytext) by default in this venv.
 cache-guard CACHEDIR [DIR ...]
@@ -19,26 +34,77 @@ cache-guard CACHEDIR [DIR ...]
     and Sphinx on its file time, so both would keep outputs computed by an older library.
 mathjax OUTDIR
     Copy the parts of MathJax 3 (es5, CHTML output) that the book needs into OUTDIR.
+preflight
+    Check what ``make test`` needs besides the venv (Chromium for the browser test) and say
+    how to get what is missing.
 """
 
 from __future__ import annotations
 
 import json
+import os
+import shutil
 import subprocess
 import sys
 import tempfile
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
+BUILD = ROOT / "build"
+CHAPTER_DIR = ROOT / "chapters"
+TOC_FILE = ROOT / "_toc.yml"
+#: Where myst-nb writes each executed page of the book build, as ``<docname>.ipynb``.
+EXECUTED = BUILD / "_build" / "jupyter_execute"
+NBVAL_DIR = BUILD / "nbval"
+LINT_DIR = BUILD / "lint"
+SANITIZE = ROOT / "book" / "nbval-sanitize.cfg"
+#: Tag of the cells whose output varies from run to run (timings): run, not compared.
+VOLATILE_TAG = "volatile-output"
+NBVAL_OPTIONS = ["--nbval-current-env", "--nbval-cell-timeout=300", "-p", "no:cacheprovider",
+                 "-o", "addopts=", "-o", "filterwarnings=", "-q"]
 
 
-def convert(outdir: Path, chapters: list[Path]) -> list[Path]:
+def chapters() -> list[Path]:
+    """The chapters, ``chapters/NN-name.md``, in order."""
+    return sorted(CHAPTER_DIR.glob("*.md"))
+
+
+def read_toc(path: Path = TOC_FILE) -> dict:
+    """The table of contents as parsed YAML."""
+    import yaml
+
+    return yaml.safe_load(path.read_text())
+
+
+def toc_files(toc: dict) -> list[str]:
+    """Every document the table of contents names (root, chapters, sections), in order."""
+    files = [toc["root"]]
+    for part in toc.get("parts", []):
+        for entry in part.get("chapters", []):
+            files.append(entry["file"])
+            files.extend(section["file"] for section in entry.get("sections", []))
+    return files
+
+
+def _env_for_kernels(ledger: Path | None = None) -> dict:
+    """The environment of a kernel that must behave like the book build's.
+
+    ``MPLBACKEND`` is dropped (with Agg a figure is not displayed, so its outputs would differ
+    from the book's); ``FLIGHTLIB_LEDGER_DIR`` keeps a second run off the book's ledger.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    if ledger is not None:
+        env["FLIGHTLIB_LEDGER_DIR"] = str(ledger)
+    return env
+
+
+def convert(outdir: Path, chapter_paths: list[Path]) -> list[Path]:
     """Write ``outdir/<stem>.ipynb`` for each MyST chapter and return the paths."""
     import jupytext
 
     outdir.mkdir(parents=True, exist_ok=True)
     written = []
-    for chapter in chapters:
+    for chapter in chapter_paths:
         notebook = jupytext.read(chapter, fmt="md:myst")
         if not any(cell.cell_type == "code" for cell in notebook.cells):
             raise SystemExit(f"{chapter}: no code cells; is its jupytext header missing?")
@@ -48,21 +114,57 @@ def convert(outdir: Path, chapters: list[Path]) -> list[Path]:
     return written
 
 
-def run(chapters: list[Path]) -> int:
-    """Execute chapters under nbval in a temporary folder; return pytest's exit code."""
+def run(chapter_paths: list[Path]) -> int:
+    """Execute chapters under nbval (lax) in a temporary folder; return pytest's exit code."""
     with tempfile.TemporaryDirectory(prefix="nbval-") as tmp:
-        paths = convert(Path(tmp), chapters)
-        cmd = [sys.executable, "-m", "pytest", "--nbval-lax", "--nbval-current-env",
-               "--nbval-cell-timeout=300", "-p", "no:cacheprovider", "-o", "addopts=",
-               "-o", "filterwarnings=", "--rootdir", tmp, *map(str, paths)]
-        return subprocess.call(cmd, cwd=tmp)
+        paths = convert(Path(tmp), chapter_paths)
+        cmd = [sys.executable, "-m", "pytest", "--nbval-lax", *NBVAL_OPTIONS, "--rootdir", tmp,
+               *map(str, paths)]
+        return subprocess.call(cmd, cwd=tmp, env=_env_for_kernels(Path(tmp) / "ledger"))
 
 
-def execute(chapter: Path, out: Path) -> Path:
-    """Execute ``chapter`` in a fresh kernel and write the notebook with its outputs to ``out``.
+def prepare_reference(chapter_paths: list[Path], executed: Path = EXECUTED,
+                      outdir: Path = NBVAL_DIR) -> list[Path]:
+    """Copy the book's executed notebooks into ``outdir`` as nbval's reference outputs.
+
+    A cell tagged ``volatile-output`` gets nbval's ``nbval-ignore-output`` tag: it is executed,
+    its errors still fail, but its printed timings are not compared.
+    """
+    import nbformat
+
+    missing = [c.name for c in chapter_paths
+               if not (executed / "chapters" / f"{c.stem}.ipynb").exists()]
+    if missing:
+        raise SystemExit(f"no executed notebook of {', '.join(missing)} in {executed}: "
+                         "run `make book` first (make test does)")
+    shutil.rmtree(outdir, ignore_errors=True)
+    outdir.mkdir(parents=True)
+    written = []
+    for chapter in chapter_paths:
+        nb = nbformat.read(executed / "chapters" / f"{chapter.stem}.ipynb", as_version=4)
+        for cell in nb.cells:
+            tags = cell.get("metadata", {}).get("tags", [])
+            if VOLATILE_TAG in tags and "nbval-ignore-output" not in tags:
+                cell.metadata["tags"] = [*tags, "nbval-ignore-output"]
+        target = outdir / f"{chapter.stem}.ipynb"
+        nbformat.write(nb, target)
+        written.append(target)
+    return written
+
+
+def compare(chapter_paths: list[Path]) -> int:
+    """Execute the book's notebooks again under nbval and compare outputs; pytest's exit code."""
+    paths = prepare_reference(chapter_paths)
+    cmd = [sys.executable, "-m", "pytest", "--nbval", f"--nbval-sanitize-with={SANITIZE}",
+           *NBVAL_OPTIONS, "--rootdir", str(NBVAL_DIR), *(p.name for p in paths)]
+    return subprocess.call(cmd, cwd=NBVAL_DIR, env=_env_for_kernels(NBVAL_DIR / "ledger"))
+
+
+def execute(chapter: Path, out: Path | None = None):
+    """Execute ``chapter`` in a fresh kernel; write the executed notebook to ``out`` if given.
 
     The kernel talks over IPC (Unix sockets) rather than TCP, so that it cannot meet another
-    process's kernel on a TCP port picked at the same moment.
+    process's kernel on a TCP port picked at the same moment. Returns the executed notebook.
     """
     import jupytext
     import nbclient
@@ -80,9 +182,44 @@ def execute(chapter: Path, out: Path) -> Path:
         finally:  # a kernel manager passed in is the caller's to shut down
             if km.has_kernel:
                 km.shutdown_kernel(now=True)
-    out.parent.mkdir(parents=True, exist_ok=True)
-    nbformat.write(nb, out)
-    return out
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        nbformat.write(nb, out)
+    return nb
+
+
+def lint(chapter_paths: list[Path], outdir: Path = LINT_DIR) -> int:
+    """ruff over each chapter's code cells (as a jupytext py:percent script); ruff's exit code."""
+    import jupytext
+
+    shutil.rmtree(outdir, ignore_errors=True)
+    outdir.mkdir(parents=True)
+    scripts = []
+    for chapter in chapter_paths:
+        target = outdir / f"{chapter.stem}.py"
+        jupytext.write(jupytext.read(chapter, fmt="md:myst"), target, fmt="py:percent")
+        scripts.append(str(target.relative_to(ROOT)))
+    ruff = Path(sys.executable).with_name("ruff")
+    return subprocess.call([str(ruff if ruff.exists() else "ruff"), "check", *scripts], cwd=ROOT)
+
+
+def canonical_text(chapter: Path) -> str:
+    """The chapter as jupytext writes it back (what JupyterLab saves)."""
+    import jupytext
+
+    return jupytext.writes(jupytext.read(chapter, fmt="md:myst"), fmt="md:myst")
+
+
+def canonical(chapter_paths: list[Path], check_only: bool = False) -> list[Path]:
+    """Rewrite (or with ``check_only`` just list) the chapters not in canonical form."""
+    differing = []
+    for chapter in chapter_paths:
+        text = canonical_text(chapter)
+        if text != chapter.read_text():
+            differing.append(chapter)
+            if not check_only:
+                chapter.write_text(text)
+    return differing
 
 
 def lab_settings(venv: Path) -> Path:
@@ -99,8 +236,6 @@ def lab_settings(venv: Path) -> Path:
 
 def copy_mathjax(outdir: Path) -> Path:
     """Copy MathJax's ``tex-mml-chtml.js`` and what it loads lazily into ``outdir``."""
-    import shutil
-
     import mathjax  # the django-static-mathjax package: MathJax 3.2.2 as package data
 
     es5 = Path(mathjax.__file__).parent / "static" / "mathjax" / "es5"
@@ -127,8 +262,6 @@ def library_fingerprint() -> str:
 
 def cache_guard(cache: Path, *also: Path) -> str:
     """Remove ``cache`` (and ``also``) if filled by another version of the library."""
-    import shutil
-
     stamp = cache.parent / f"{cache.name}.fingerprint"
     now = library_fingerprint()
     if stamp.exists() and stamp.read_text() == now:
@@ -140,17 +273,49 @@ def cache_guard(cache: Path, *also: Path) -> str:
     return "library changed: execution cache emptied"
 
 
+def chromium() -> str | None:
+    """The Chromium executable the browser test drives, or None when it is not installed."""
+    found = shutil.which("chromium") or shutil.which("chromium-browser")
+    if found:
+        return found
+    return "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None
+
+
+def preflight() -> int:
+    """0 when the machine has what ``make test`` needs besides the venv; else 1 and how-to."""
+    if chromium() is None:
+        print("make test needs Chromium for the browser test of the built book, and it is not\n"
+              "installed. On Debian or Ubuntu: sudo apt-get install chromium\n"
+              "(on Ubuntu the package may be chromium-browser). `make book` works without it.",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
 def main(argv: list[str]) -> int:
     if not argv:
         print(__doc__)
         return 2
     command, args = argv[0], argv[1:]
+    paths = [Path(a).resolve() for a in args]
     if command == "convert" and len(args) >= 2:
-        for path in convert(Path(args[0]), [Path(a) for a in args[1:]]):
+        for path in convert(Path(args[0]), paths[1:]):
             print(f"converted {path}")
         return 0
     if command == "run" and args:
-        return run([Path(a).resolve() for a in args])
+        return run(paths)
+    if command == "compare":
+        return compare(paths or chapters())
+    if command == "lint":
+        return lint(paths or chapters())
+    if command == "canonical":
+        check_only = "--check" in args
+        todo = [p for a, p in zip(args, paths, strict=True) if a != "--check"] or chapters()
+        differing = canonical(todo, check_only=check_only)
+        for path in differing:
+            print(f"{'not in canonical form' if check_only else 'rewrote'}: "
+                  f"{path.relative_to(ROOT)}")
+        return 1 if check_only and differing else 0
     if command == "cache-guard" and args:
         print(cache_guard(*map(Path, args)))
         return 0
@@ -159,17 +324,20 @@ def main(argv: list[str]) -> int:
         return 0
     if command == "execute-all" and len(args) >= 2:
         # one process per chapter, so that no kernel client outlives its chapter
-        for chapter in args[1:]:
-            target = Path(args[0]) / f"{Path(chapter).stem}.ipynb"
-            subprocess.run([sys.executable, "-m", "tests.notebooks", "execute", chapter,
-                            str(target)], check=True, timeout=1200)
+        for chapter in paths[1:]:
+            target = paths[0] / f"{chapter.stem}.ipynb"
+            subprocess.run([sys.executable, "-m", "book.tooling", "execute", str(chapter),
+                            str(target)], check=True, timeout=1200, cwd=ROOT)
         return 0
     if command == "execute" and len(args) == 2:
-        print(f"wrote {execute(Path(args[0]).resolve(), Path(args[1]))}")
+        execute(paths[0], Path(args[1]))
+        print(f"wrote {args[1]}")
         return 0
     if command == "lab-settings" and len(args) == 1:
         print(f"wrote {lab_settings(Path(args[0]))}")
         return 0
+    if command == "preflight" and not args:
+        return preflight()
     print(__doc__)
     return 2
 

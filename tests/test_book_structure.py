@@ -1,23 +1,9 @@
 """The book's shape: every chapter is in the table of contents and opens as a notebook."""
 
-from pathlib import Path
-
 import jupytext
 import pytest
-import yaml
 
-ROOT = Path(__file__).resolve().parent.parent
-CHAPTERS = sorted((ROOT / "chapters").glob("*.md"))
-
-
-def toc_files() -> list[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    files = [toc["root"]]
-    for part in toc.get("parts", []):
-        for entry in part.get("chapters", []):
-            files.append(entry["file"])
-            files.extend(section["file"] for section in entry.get("sections", []))
-    return files
+from tests.conftest import CHAPTERS, ROOT, TOC_FILES
 
 
 def test_there_are_chapters():
@@ -26,17 +12,17 @@ def test_there_are_chapters():
 
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
 def test_every_chapter_is_in_the_toc(chapter):
-    assert f"chapters/{chapter.stem}" in toc_files(), (
+    assert f"chapters/{chapter.stem}" in TOC_FILES, (
         f"{chapter.relative_to(ROOT)} is missing from _toc.yml, so the book would leave it out")
 
 
 def test_every_toc_entry_exists():
-    missing = [f for f in toc_files() if not (ROOT / f"{f}.md").exists()]
+    missing = [f for f in TOC_FILES if not (ROOT / f"{f}.md").exists()]
     assert not missing, f"_toc.yml names files that do not exist: {missing}"
 
 
 def test_chapters_are_numbered_and_in_order():
-    listed = [f.split("/")[-1] for f in toc_files() if f.startswith("chapters/")]
+    listed = [f.split("/")[-1] for f in TOC_FILES if f.startswith("chapters/")]
     assert listed == sorted(listed), f"chapters out of numeric order in _toc.yml: {listed}"
     for stem in listed:
         assert stem[:2].isdigit() and stem[2] == "-", f"chapter {stem} is not named NN-title"

@@ -12,29 +12,21 @@ from __future__ import annotations
 import functools
 import http.server
 import os
-import shutil
 import threading
 from pathlib import Path
 
 import pytest
-import yaml
 
-ROOT = Path(__file__).resolve().parent.parent
-HTML = Path(os.environ.get("FLIGHTLIB_BOOK_HTML", ROOT / "build" / "_build" / "html"))
-SHOTS = ROOT / "build" / "screenshots"
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+from book.tooling import chromium
+from tests.conftest import BUILD, ROOT, TOC
+
+HTML = Path(os.environ.get("FLIGHTLIB_BOOK_HTML", BUILD / "_build" / "html"))
+SHOTS = BUILD / "screenshots"
+CHROMIUM = chromium() or "/usr/bin/chromium"
 pytestmark = pytest.mark.browser
-
-
-def _pages() -> list[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    pages = [toc["root"]]
-    for part in toc.get("parts", []):
-        pages += [entry["file"] for entry in part.get("chapters", [])]
-    return pages
-
-
-PAGES = _pages()
+#: The pages of the table of contents (root and chapters; sections are parts of their pages).
+PAGES = [TOC["root"], *(entry["file"] for part in TOC.get("parts", [])
+                        for entry in part.get("chapters", []))]
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
@@ -60,7 +52,8 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     if not Path(CHROMIUM).exists():
-        pytest.fail("chromium is not installed (.ci/run installs Debian's chromium package)")
+        pytest.fail("Chromium is not installed: `apt-get install chromium` on Debian/Ubuntu "
+                    "(README.md, What a machine needs)")
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=CHROMIUM, args=[
             "--no-sandbox", "--disable-gpu", "--disable-background-networking",

@@ -13,8 +13,8 @@ from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
-CHAPTERS = sorted((ROOT / "chapters").glob("*.md"))
+from tests.conftest import CHAPTERS, ROOT
+
 pytestmark = pytest.mark.server
 
 
