@@ -13,8 +13,10 @@ compare [CHAPTER.md ...]
     What ``make nbval`` runs after ``make book``: copy the book's executed notebooks
     (``build/_build/jupyter_execute/chapters``) into ``build/nbval``, execute each again under
     nbval in its normal mode and compare every output with the book's, after the substitutions
-    of ``book/nbval-sanitize.cfg``; cells tagged ``volatile-output`` (wall-clock timings) are
-    executed but their output is not compared. This is the determinism test.
+    of ``book/nbval-sanitize.cfg``. Two kinds of cell are executed but their output is not
+    compared: cells tagged ``volatile-output`` (wall-clock timings) and the live widget cells
+    (tagged ``remove-output``, calling ``.widget()``), whose figure nbval cannot capture into the
+    widget as the book's executor does. This is the determinism test.
 execute CHAPTER.md OUT.ipynb
     Execute a chapter in a fresh kernel (nbclient) and write the executed notebook.
 execute-all OUTDIR CHAPTER.md ...
@@ -127,8 +129,9 @@ def prepare_reference(chapter_paths: list[Path], executed: Path = EXECUTED,
                       outdir: Path = NBVAL_DIR) -> list[Path]:
     """Copy the book's executed notebooks into ``outdir`` as nbval's reference outputs.
 
-    A cell tagged ``volatile-output`` gets nbval's ``nbval-ignore-output`` tag: it is executed,
-    its errors still fail, but its printed timings are not compared.
+    Cells whose output may not be compared get nbval's ``nbval-ignore-output`` tag: they are
+    executed and their errors still fail, but their outputs are not compared (see
+    :func:`output_not_compared`).
     """
     import nbformat
 
@@ -144,12 +147,27 @@ def prepare_reference(chapter_paths: list[Path], executed: Path = EXECUTED,
         nb = nbformat.read(executed / "chapters" / f"{chapter.stem}.ipynb", as_version=4)
         for cell in nb.cells:
             tags = cell.get("metadata", {}).get("tags", [])
-            if VOLATILE_TAG in tags and "nbval-ignore-output" not in tags:
+            if output_not_compared(cell) and "nbval-ignore-output" not in tags:
                 cell.metadata["tags"] = [*tags, "nbval-ignore-output"]
         target = outdir / f"{chapter.stem}.ipynb"
         nbformat.write(nb, target)
         written.append(target)
     return written
+
+
+def output_not_compared(cell) -> bool:
+    """Whether nbval may not compare this code cell's output with the book's.
+
+    True for a cell tagged ``volatile-output`` (it prints wall-clock timings) and for a live
+    widget cell (tagged ``remove-output``, so the book does not show it, and calling
+    ``.widget()``): the widget draws its figure into an ipywidgets ``Output``, which the book's
+    executor (nbclient) records inside the widget but nbval, which does not handle the widget's
+    ``clear_output`` messages, records as an extra output of the cell.
+    """
+    if cell.get("cell_type") != "code":
+        return False
+    tags = cell.get("metadata", {}).get("tags", [])
+    return VOLATILE_TAG in tags or ("remove-output" in tags and ".widget(" in cell.source)
 
 
 def compare(chapter_paths: list[Path]) -> int:
