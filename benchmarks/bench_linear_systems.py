@@ -1,6 +1,6 @@
 """Benchmark of chapter 3: the second-order explorer's update and the library's hand-written parts.
 
-Prints medians and ratios; never asserts speed (DESIGN.md: performance is measured, not tested).
+Prints medians and ratios; never asserts speed (performance is measured, not tested).
 """
 
 from __future__ import annotations

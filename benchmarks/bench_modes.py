@@ -1,6 +1,6 @@
 """Benchmark of chapter 4: the modes explorer's update (compute + redraw) and the library calls.
 
-Prints medians; never asserts speed (DESIGN.md: performance is measured, not tested).
+Prints medians; never asserts speed (performance is measured, not tested).
 """
 
 from __future__ import annotations

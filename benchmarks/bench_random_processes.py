@@ -1,7 +1,7 @@
 """Benchmark of chapter 2: chapter execution, the crossing explorer's update, library calls.
 
-Prints medians and ratios to the targets of issue 3 (chapter under 20 s, explorer update under
-100 ms); never asserts speed (DESIGN.md: performance is measured, not tested). The machine is
+Prints medians and ratios to the targets (chapter under 20 s, explorer update under 100 ms);
+never asserts speed (performance is measured, not tested). The machine is
 shared, so the load average is printed with the figures.
 """
 

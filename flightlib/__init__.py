@@ -1,6 +1,7 @@
 """flightlib: the shared library of the interactive companion to flight in a turbulent atmosphere.
 
-One module per concept of the sources (see ``../shared/DESIGN.md``):
+One module per concept of the sources (the architecture is in the repository's
+``CONTRIBUTING.md``):
 
 ``transforms``        Fourier series, integral and transform; Laplace transform (Etkin 2.3-2.5)
 ``random_processes``  averages, correlation, spectra, densities, sample paths (Etkin 2.6);

@@ -48,7 +48,7 @@ def test_adjoint_forward_and_weighting_functions_agree_for_a_random_ltv():
 
 
 def test_vehicle_variance_adjoint_against_forward(vehicle_system):
-    # Issue 7 quality bar: adjoint against forward covariance propagation to 1e-6.
+    # Required accuracy: adjoint against forward covariance propagation to 1e-6.
     for t1 in (50.0, 80.0):
         assert ad.variance_adjoint(vehicle_system, t1) == pytest.approx(
             ad.variance_forward(vehicle_system, [t1])[0], rel=1e-6)

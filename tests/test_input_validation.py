@@ -1,4 +1,4 @@
-"""Every public function of flightlib refuses bad input at its boundary (issue 9, Reliability).
+"""Every public function of flightlib refuses bad input at its boundary.
 
 One table, ``TABLE``, holds for each public callable one *valid* call (keyword arguments)
 and what its arguments are: which are physical quantities that must be positive or

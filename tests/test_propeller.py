@@ -208,7 +208,7 @@ def test_series_agrees_with_time_domain_simulation(B, alpha_deg, mode):
     prop = PROP.replace(blades=B, alpha_T=math.radians(alpha_deg), sears=mode)
     # with alpha_T != 0 the kernel has all azimuth harmonics; 128 samples resolve them to 1e-15
     err, off = _compare_series_with_simulation(prop, [0.05, 0.4, 0.2], 0.3, n_theta=128)
-    assert err < 1e-8            # the bar; we get ~1e-15
+    assert err < 1e-8            # the required accuracy; we get ~1e-15
     assert off < 1e-12           # B(p): nothing at harmonics that are not multiples of B
 
 

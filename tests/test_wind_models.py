@@ -94,7 +94,7 @@ def test_ensemble_statistics_by_hand():
 
 
 def test_synthesis_on_the_exact_covariance_recovers_the_truth(truth):
-    # Issue 7 quality bar: 1e-3 on every coefficient, away from the end points where the
+    # Required accuracy: 1e-3 on every coefficient, away from the end points where the
     # regression windows are cut short.
     f, C, _ = truth
     syn = wm.synthesize_from_covariance(C, H)
@@ -222,7 +222,7 @@ def test_orthonormal_fit_recovers_a_constant_filter():
 @given(a0=st.floats(0.05, 2.0), a1=st.floats(0.2, 3.0), b0=st.floats(-3, 3),
        b1=st.floats(0.1, 3.0))
 def test_filter_covariance_is_symmetric_psd_for_any_stable_filter(a0, a1, b0, b1):
-    # Invariant (issue 9): C(h1, h2) of a shaping filter is a covariance, so symmetric and
+    # Invariant: C(h1, h2) of a shaping filter is a covariance, so symmetric and
     # positive semi-definite, with the variance on its diagonal. Tolerances: round-off of the
     # transition products (1e-10 of the largest entry) and of a 31x31 eigenvalue problem.
     f = constant_filter(a0, a1, b0, b1)
