@@ -6,8 +6,12 @@
    of settings, against the 100 ms target.
 4. Each ``benchmarks/bench_*.py`` module's own figures and ratios (its ``main()``).
 5. The whole book build (fresh execution cache, in a temporary folder), unless ``--no-book``.
+6. ``make test`` in a fresh clone of HEAD: first from nothing (venv included), then again with
+   the venv in place and ``build/`` removed (every chapter executed again), unless
+   ``--no-make-test``. Wall clock and CPU time (user + sys of all its processes).
 
-Usage: ``python benchmarks/run.py [--no-book] [--only chapters,explorers,modules,book]``
+Usage: ``python benchmarks/run.py [--no-book] [--no-make-test]
+[--only chapters,explorers,modules,book,make-test]``
 """
 
 from __future__ import annotations
@@ -130,15 +134,54 @@ def bench_book() -> None:
         print(result.stdout[-2000:], result.stderr[-2000:])
 
 
+def _timed(cmd: list[str], cwd: Path) -> tuple[float, float, int, str]:
+    """Wall seconds, CPU seconds (user + sys of the whole process tree), exit code, output tail."""
+    before = os.times()
+    t0 = time.perf_counter()
+    done = subprocess.run(cmd, cwd=cwd, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    after = os.times()
+    cpu = (after.children_user - before.children_user) + \
+        (after.children_system - before.children_system)
+    return wall, cpu, done.returncode, (done.stdout + done.stderr)[-2000:]
+
+
+def bench_make_test() -> None:
+    """``make test`` in a fresh clone: from nothing, then with the venv and without build/."""
+    import shutil
+
+    print("\n== make test in a fresh clone of HEAD (targets: 6 min fresh, 3 min with the venv) ==",
+          flush=True)
+    with tempfile.TemporaryDirectory(prefix="bench-make-test-") as tmp:
+        clone = Path(tmp) / "clone"
+        subprocess.run(["git", "clone", "-q", str(ROOT), str(clone)], check=True)
+        env_make = ["env", "-u", "MPLBACKEND", "make", "test"]
+        for what, target in (("fresh clone (venv included)", 360.0),
+                             ("venv in place, build/ removed", 180.0)):
+            if what.startswith("venv"):
+                shutil.rmtree(clone / "build", ignore_errors=True)
+            wall, cpu, rc, tail = _timed(env_make, clone)
+            state = "passed" if rc == 0 else f"FAILED (exit {rc})"
+            verdict = "ok" if wall <= target else "OVER"
+            print(f"make test, {what:30s} {wall:6.0f} s wall, {cpu:6.0f} s CPU, target "
+                  f"{target:.0f} s wall: {verdict}; {state}", flush=True)
+            if rc:
+                print(tail)
+
+
 def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--no-book", action="store_true", help="skip the whole-book build")
-    parser.add_argument("--only", default="chapters,explorers,modules,book",
+    parser.add_argument("--no-make-test", action="store_true",
+                        help="skip the two runs of make test in a fresh clone")
+    parser.add_argument("--only", default="chapters,explorers,modules,book,make-test",
                         help="comma-separated parts to run")
     args = parser.parse_args(argv)
     parts = set(args.only.split(","))
     if args.no_book:
         parts.discard("book")
+    if args.no_make_test:
+        parts.discard("make-test")
     print(machine())
     if "explorers" in parts:
         bench_explorers()
@@ -148,6 +191,8 @@ def main(argv=None) -> int:
         bench_chapters()
     if "book" in parts:
         bench_book()
+    if "make-test" in parts:
+        bench_make_test()
     print("\n" + machine())
     return 0
 
