@@ -61,11 +61,15 @@ test: preflight $(STAMP)
 preflight:
 	@$(PYTHON) -m book.tooling preflight
 
+# No test here starts a kernel, so two pytest-xdist workers may share them out (a module stays
+# on one worker, so module fixtures such as the Jupyter server and the wheel are made once).
 unit: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book"
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book" -n 2 --dist loadfile
 
+# only the test modules that have such tests are collected (collecting all takes seconds)
+BOOK_TESTS = $(shell grep -l -E "mark\.(book|browser)\b" tests/test_*.py)
 browser: $(STAMP)
-	$(BIN)/python -m pytest tests -m "book or browser" -p no:cacheprovider
+	$(BIN)/python -m pytest $(BOOK_TESTS) -m "book or browser" -p no:cacheprovider
 
 # After `make book`: the book's executed notebooks are copied to $(BUILD)/nbval, executed again by nbval
 # and every output compared (sanitized by book/nbval-sanitize.cfg; see book/tooling.py).

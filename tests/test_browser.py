@@ -3,8 +3,10 @@
 Run by ``make test`` after ``make book`` (``make browser``): every page of the table of contents
 is served on loopback and opened; the test asserts that no JavaScript error occurs and no request
 leaves the machine, that all math is typeset, that every figure loads, that the navigation
-reaches every chapter, and that each static explorer sweep responds to its slider. A screenshot
-of every page is saved to ``build/screenshots/``.
+reaches every chapter, and that each static explorer sweep responds to its slider. With
+``FLIGHTLIB_SCREENSHOTS=1`` a full-page screenshot of every page is saved to
+``build/screenshots/`` (off by default: rendering the long pages whole is most of this test's
+time).
 """
 
 from __future__ import annotations
@@ -12,6 +14,7 @@ from __future__ import annotations
 import functools
 import http.server
 import os
+import re
 import threading
 from pathlib import Path
 
@@ -95,8 +98,9 @@ def test_page(site, browser, doc):
         broken = page.evaluate("""Array.from(document.images)
             .filter(img => !(img.complete && img.naturalWidth > 0)).map(img => img.src)""")
         assert not broken, f"{doc}: images that did not load: {broken[:3]}"
-        SHOTS.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(SHOTS / f"{doc.replace('/', '_')}.png"), full_page=True)
+        if os.environ.get("FLIGHTLIB_SCREENSHOTS"):
+            SHOTS.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(SHOTS / f"{doc.replace('/', '_')}.png"), full_page=True)
         assert not problems, f"{doc}: " + "; ".join(problems[:5])
     finally:
         page.close()
@@ -110,9 +114,10 @@ def test_navigation_reaches_every_chapter(site, browser):
         for doc in PAGES[1:]:
             matches = [h for h in hrefs if h.split("#")[0].endswith(f"{doc}.html")]
             assert matches, f"the sidebar of the front page has no link to {doc}"
-            target, _ = _open(browser, matches[0])
-            assert target.title(), f"{doc} has no title"
-            target.close()
+            # test_page renders every page; here the link must lead to a page with a title
+            answer = page.request.get(matches[0])
+            assert answer.ok, f"the sidebar's link to {doc} answered {answer.status}"
+            assert re.search(r"<title>[^<]+</title>", answer.text()), f"{doc} has no title"
         assert not problems, "; ".join(problems[:5])
     finally:
         page.close()
