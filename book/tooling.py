@@ -331,8 +331,8 @@ def main(argv: list[str]) -> int:
         todo = [p for a, p in zip(args, paths, strict=True) if a != "--check"] or chapters()
         differing = canonical(todo, check_only=check_only)
         for path in differing:
-            print(f"{'not in canonical form' if check_only else 'rewrote'}: "
-                  f"{path.relative_to(ROOT)}")
+            shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+            print(f"{'not in canonical form' if check_only else 'rewrote'}: {shown}")
         return 1 if check_only and differing else 0
     if command == "cache-guard" and args:
         print(cache_guard(*map(Path, args)))
