@@ -3,8 +3,10 @@
 Run by ``make test`` after ``make book`` (``make browser``): every page of the table of contents
 is served on loopback and opened; the test asserts that no JavaScript error occurs and no request
 leaves the machine, that all math is typeset, that every figure loads, that the navigation
-reaches every chapter, and that each static explorer sweep responds to its slider. A screenshot
-of every page is saved to ``build/screenshots/``.
+reaches every chapter, and that each static explorer sweep responds to its slider. With
+``FLIGHTLIB_SCREENSHOTS=1`` a full-page screenshot of every page is saved to
+``build/screenshots/`` (off by default: rendering the long pages whole is most of this test's
+time).
 """
 
 from __future__ import annotations
@@ -12,29 +14,22 @@ from __future__ import annotations
 import functools
 import http.server
 import os
-import shutil
+import re
 import threading
 from pathlib import Path
 
 import pytest
-import yaml
 
-ROOT = Path(__file__).resolve().parent.parent
-HTML = Path(os.environ.get("FLIGHTLIB_BOOK_HTML", ROOT / "build" / "_build" / "html"))
-SHOTS = ROOT / "build" / "screenshots"
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+from book.tooling import chromium
+from tests.conftest import BUILD, ROOT, TOC
+
+HTML = Path(os.environ.get("FLIGHTLIB_BOOK_HTML", BUILD / "_build" / "html"))
+SHOTS = BUILD / "screenshots"
+CHROMIUM = chromium() or "/usr/bin/chromium"
 pytestmark = pytest.mark.browser
-
-
-def _pages() -> list[str]:
-    toc = yaml.safe_load((ROOT / "_toc.yml").read_text())
-    pages = [toc["root"]]
-    for part in toc.get("parts", []):
-        pages += [entry["file"] for entry in part.get("chapters", [])]
-    return pages
-
-
-PAGES = _pages()
+#: The pages of the table of contents (root and chapters; sections are parts of their pages).
+PAGES = [TOC["root"], *(entry["file"] for part in TOC.get("parts", [])
+                        for entry in part.get("chapters", []))]
 
 
 class _QuietHandler(http.server.SimpleHTTPRequestHandler):
@@ -60,7 +55,8 @@ def browser():
     from playwright.sync_api import sync_playwright
 
     if not Path(CHROMIUM).exists():
-        pytest.fail("chromium is not installed (.ci/run installs Debian's chromium package)")
+        pytest.fail("Chromium is not installed: `apt-get install chromium` on Debian/Ubuntu "
+                    "(README.md, What a machine needs)")
     with sync_playwright() as p:
         b = p.chromium.launch(executable_path=CHROMIUM, args=[
             "--no-sandbox", "--disable-gpu", "--disable-background-networking",
@@ -102,8 +98,9 @@ def test_page(site, browser, doc):
         broken = page.evaluate("""Array.from(document.images)
             .filter(img => !(img.complete && img.naturalWidth > 0)).map(img => img.src)""")
         assert not broken, f"{doc}: images that did not load: {broken[:3]}"
-        SHOTS.mkdir(parents=True, exist_ok=True)
-        page.screenshot(path=str(SHOTS / f"{doc.replace('/', '_')}.png"), full_page=True)
+        if os.environ.get("FLIGHTLIB_SCREENSHOTS"):
+            SHOTS.mkdir(parents=True, exist_ok=True)
+            page.screenshot(path=str(SHOTS / f"{doc.replace('/', '_')}.png"), full_page=True)
         assert not problems, f"{doc}: " + "; ".join(problems[:5])
     finally:
         page.close()
@@ -117,9 +114,10 @@ def test_navigation_reaches_every_chapter(site, browser):
         for doc in PAGES[1:]:
             matches = [h for h in hrefs if h.split("#")[0].endswith(f"{doc}.html")]
             assert matches, f"the sidebar of the front page has no link to {doc}"
-            target, _ = _open(browser, matches[0])
-            assert target.title(), f"{doc} has no title"
-            target.close()
+            # test_page renders every page; here the link must lead to a page with a title
+            answer = page.request.get(matches[0])
+            assert answer.ok, f"the sidebar's link to {doc} answered {answer.status}"
+            assert re.search(r"<title>[^<]+</title>", answer.text()), f"{doc} has no title"
         assert not problems, "; ".join(problems[:5])
     finally:
         page.close()

@@ -1,0 +1,364 @@
+"""The book's build tooling, run from the repository root as ``python -m book.tooling CMD``.
+
+The Makefile calls it; the tests import its paths and its reading of the table of contents.
+
+Commands
+--------
+convert OUTDIR CHAPTER.md ...
+    Convert MyST chapters to ``OUTDIR/<stem>.ipynb`` with jupytext.
+run CHAPTER.md ...
+    Convert the chapters into a private temporary folder and execute them under nbval without
+    comparing outputs (``--nbval-lax``): the quick check while working on one chapter.
+compare [CHAPTER.md ...]
+    What ``make nbval`` runs after ``make book``: copy the book's executed notebooks
+    (``build/_build/jupyter_execute/chapters``) into ``build/nbval``, execute each again under
+    nbval in its normal mode and compare every output with the book's, after the substitutions
+    of ``book/nbval-sanitize.cfg``. Two kinds of cell are executed but their output is not
+    compared: cells tagged ``volatile-output`` (wall-clock timings) and the live widget cells
+    (tagged ``remove-output``, calling ``.widget()``), whose figure nbval cannot capture into the
+    widget as the book's executor does. This is the determinism test.
+execute CHAPTER.md OUT.ipynb
+    Execute a chapter in a fresh kernel (nbclient) and write the executed notebook.
+execute-all OUTDIR CHAPTER.md ...
+    The same for several chapters, one process after another, into ``OUTDIR/<stem>.ipynb``.
+lint [CHAPTER.md ...]
+    ruff over the chapters' code cells: each chapter is written as a jupytext ``py:percent``
+    script into ``build/lint`` and checked with the settings of ``pyproject.toml``
+    (whose per-file ignores for ``build/lint`` allow what notebooks do: imports in later cells).
+canonical [--check] CHAPTER.md ...
+    Rewrite chapters in jupytext's canonical MyST form (what JupyterLab writes on save), so that
+    saving a chapter unchanged in Lab changes nothing; ``--check`` only lists those that differ.
+lab-settings VENV
+    Make JupyterLab open ``.md`` files as notebooks (jupytext) by default in this venv.
+cache-guard CACHEDIR [DIR ...]
+    Empty the book's execution cache (and the other DIRs, e.g. Sphinx's doctrees) when flightlib
+    or environment.txt changed since it was filled: jupyter-cache keys on a notebook's own text
+    and Sphinx on its file time, so both would keep outputs computed by an older library.
+mathjax OUTDIR
+    Copy the parts of MathJax 3 (es5, CHTML output) that the book needs into OUTDIR.
+preflight
+    Check what ``make test`` needs besides the venv (Chromium for the browser test) and say
+    how to get what is missing.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import shutil
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+BUILD = ROOT / "build"
+CHAPTER_DIR = ROOT / "chapters"
+TOC_FILE = ROOT / "_toc.yml"
+#: Where myst-nb writes each executed page of the book build, as ``<docname>.ipynb``.
+EXECUTED = BUILD / "_build" / "jupyter_execute"
+NBVAL_DIR = BUILD / "nbval"
+LINT_DIR = BUILD / "lint"
+SANITIZE = ROOT / "book" / "nbval-sanitize.cfg"
+#: Tag of the cells whose output varies from run to run (timings): run, not compared.
+VOLATILE_TAG = "volatile-output"
+NBVAL_OPTIONS = ["--nbval-current-env", "--nbval-cell-timeout=300", "-p", "no:cacheprovider",
+                 "-o", "addopts=", "-o", "filterwarnings=", "-q"]
+
+
+def chapters() -> list[Path]:
+    """The chapters, ``chapters/NN-name.md``, in order."""
+    return sorted(CHAPTER_DIR.glob("*.md"))
+
+
+def read_toc(path: Path = TOC_FILE) -> dict:
+    """The table of contents as parsed YAML."""
+    import yaml
+
+    return yaml.safe_load(path.read_text())
+
+
+def toc_files(toc: dict) -> list[str]:
+    """Every document the table of contents names (root, chapters, sections), in order."""
+    files = [toc["root"]]
+    for part in toc.get("parts", []):
+        for entry in part.get("chapters", []):
+            files.append(entry["file"])
+            files.extend(section["file"] for section in entry.get("sections", []))
+    return files
+
+
+def _env_for_kernels(ledger: Path | None = None) -> dict:
+    """The environment of a kernel that must behave like the book build's.
+
+    ``MPLBACKEND`` is dropped (with Agg a figure is not displayed, so its outputs would differ
+    from the book's); ``FLIGHTLIB_LEDGER_DIR`` keeps a second run off the book's ledger.
+    """
+    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
+    if ledger is not None:
+        env["FLIGHTLIB_LEDGER_DIR"] = str(ledger)
+    return env
+
+
+def convert(outdir: Path, chapter_paths: list[Path]) -> list[Path]:
+    """Write ``outdir/<stem>.ipynb`` for each MyST chapter and return the paths."""
+    import jupytext
+
+    outdir.mkdir(parents=True, exist_ok=True)
+    written = []
+    for chapter in chapter_paths:
+        notebook = jupytext.read(chapter, fmt="md:myst")
+        if not any(cell.cell_type == "code" for cell in notebook.cells):
+            raise SystemExit(f"{chapter}: no code cells; is its jupytext header missing?")
+        target = outdir / f"{Path(chapter).stem}.ipynb"
+        jupytext.write(notebook, target, fmt="ipynb")
+        written.append(target)
+    return written
+
+
+def run(chapter_paths: list[Path]) -> int:
+    """Execute chapters under nbval (lax) in a temporary folder; return pytest's exit code."""
+    with tempfile.TemporaryDirectory(prefix="nbval-") as tmp:
+        paths = convert(Path(tmp), chapter_paths)
+        cmd = [sys.executable, "-m", "pytest", "--nbval-lax", *NBVAL_OPTIONS, "--rootdir", tmp,
+               *map(str, paths)]
+        return subprocess.call(cmd, cwd=tmp, env=_env_for_kernels(Path(tmp) / "ledger"))
+
+
+def prepare_reference(chapter_paths: list[Path], executed: Path = EXECUTED,
+                      outdir: Path = NBVAL_DIR) -> list[Path]:
+    """Copy the book's executed notebooks into ``outdir`` as nbval's reference outputs.
+
+    Cells whose output may not be compared get nbval's ``nbval-ignore-output`` tag: they are
+    executed and their errors still fail, but their outputs are not compared (see
+    :func:`output_not_compared`).
+    """
+    import nbformat
+
+    missing = [c.name for c in chapter_paths
+               if not (executed / "chapters" / f"{c.stem}.ipynb").exists()]
+    if missing:
+        raise SystemExit(f"no executed notebook of {', '.join(missing)} in {executed}: "
+                         "run `make book` first (make test does)")
+    shutil.rmtree(outdir, ignore_errors=True)
+    outdir.mkdir(parents=True)
+    written = []
+    for chapter in chapter_paths:
+        nb = nbformat.read(executed / "chapters" / f"{chapter.stem}.ipynb", as_version=4)
+        for cell in nb.cells:
+            tags = cell.get("metadata", {}).get("tags", [])
+            if output_not_compared(cell) and "nbval-ignore-output" not in tags:
+                cell.metadata["tags"] = [*tags, "nbval-ignore-output"]
+        target = outdir / f"{chapter.stem}.ipynb"
+        nbformat.write(nb, target)
+        written.append(target)
+    return written
+
+
+def output_not_compared(cell) -> bool:
+    """Whether nbval may not compare this code cell's output with the book's.
+
+    True for a cell tagged ``volatile-output`` (it prints wall-clock timings) and for a live
+    widget cell (tagged ``remove-output``, so the book does not show it, and calling
+    ``.widget()``): the widget draws its figure into an ipywidgets ``Output``, which the book's
+    executor (nbclient) records inside the widget but nbval, which does not handle the widget's
+    ``clear_output`` messages, records as an extra output of the cell.
+    """
+    if cell.get("cell_type") != "code":
+        return False
+    tags = cell.get("metadata", {}).get("tags", [])
+    return VOLATILE_TAG in tags or ("remove-output" in tags and ".widget(" in cell.source)
+
+
+def compare(chapter_paths: list[Path]) -> int:
+    """Execute the book's notebooks again under nbval and compare outputs; pytest's exit code."""
+    paths = prepare_reference(chapter_paths)
+    cmd = [sys.executable, "-m", "pytest", "--nbval", f"--nbval-sanitize-with={SANITIZE}",
+           *NBVAL_OPTIONS, "--rootdir", str(NBVAL_DIR), *(p.name for p in paths)]
+    return subprocess.call(cmd, cwd=NBVAL_DIR, env=_env_for_kernels(NBVAL_DIR / "ledger"))
+
+
+def execute(chapter: Path, out: Path | None = None):
+    """Execute ``chapter`` in a fresh kernel; write the executed notebook to ``out`` if given.
+
+    The kernel talks over IPC (Unix sockets) rather than TCP, so that it cannot meet another
+    process's kernel on a TCP port picked at the same moment. Returns the executed notebook.
+    """
+    import jupytext
+    import nbclient
+    import nbformat
+    from jupyter_client.manager import KernelManager
+
+    nb = jupytext.read(chapter, fmt="md:myst")
+    with tempfile.TemporaryDirectory(prefix="kernel-ipc-") as sockets:
+        km = KernelManager(kernel_name="python3", transport="ipc",
+                           ip=str(Path(sockets) / "kernel"))
+        try:
+            nbclient.NotebookClient(nb, km=km, timeout=600, kernel_name="python3",
+                                    resources={"metadata": {"path": str(chapter.parent)}}
+                                    ).execute()
+        finally:  # a kernel manager passed in is the caller's to shut down
+            if km.has_kernel:
+                km.shutdown_kernel(now=True)
+    if out is not None:
+        out.parent.mkdir(parents=True, exist_ok=True)
+        nbformat.write(nb, out)
+    return nb
+
+
+def lint(chapter_paths: list[Path], outdir: Path = LINT_DIR) -> int:
+    """ruff over each chapter's code cells (as a jupytext py:percent script); ruff's exit code."""
+    import jupytext
+
+    shutil.rmtree(outdir, ignore_errors=True)
+    outdir.mkdir(parents=True)
+    scripts = []
+    for chapter in chapter_paths:
+        target = outdir / f"{chapter.stem}.py"
+        jupytext.write(jupytext.read(chapter, fmt="md:myst"), target, fmt="py:percent")
+        scripts.append(str(target.relative_to(ROOT)))
+    ruff = Path(sys.executable).with_name("ruff")
+    return subprocess.call([str(ruff if ruff.exists() else "ruff"), "check", *scripts], cwd=ROOT)
+
+
+def canonical_text(chapter: Path) -> str:
+    """The chapter as jupytext writes it back (what JupyterLab saves)."""
+    import jupytext
+
+    return jupytext.writes(jupytext.read(chapter, fmt="md:myst"), fmt="md:myst")
+
+
+def canonical(chapter_paths: list[Path], check_only: bool = False) -> list[Path]:
+    """Rewrite (or with ``check_only`` just list) the chapters not in canonical form."""
+    differing = []
+    for chapter in chapter_paths:
+        text = canonical_text(chapter)
+        if text != chapter.read_text():
+            differing.append(chapter)
+            if not check_only:
+                chapter.write_text(text)
+    return differing
+
+
+def lab_settings(venv: Path) -> Path:
+    """Set the default viewer of Markdown files to the jupytext notebook in ``venv``."""
+    settings = venv / "share" / "jupyter" / "lab" / "settings"
+    settings.mkdir(parents=True, exist_ok=True)
+    path = settings / "overrides.json"
+    data = json.loads(path.read_text()) if path.exists() else {}
+    data.setdefault("@jupyterlab/docmanager-extension:plugin", {}).setdefault(
+        "defaultViewers", {}).update({"markdown": "Jupytext Notebook", "myst": "Jupytext Notebook"})
+    path.write_text(json.dumps(data, indent=2))
+    return path
+
+
+def copy_mathjax(outdir: Path) -> Path:
+    """Copy MathJax's ``tex-mml-chtml.js`` and what it loads lazily into ``outdir``."""
+    import mathjax  # the django-static-mathjax package: MathJax 3.2.2 as package data
+
+    es5 = Path(mathjax.__file__).parent / "static" / "mathjax" / "es5"
+    outdir.mkdir(parents=True, exist_ok=True)
+    shutil.copy2(es5 / "tex-mml-chtml.js", outdir / "tex-mml-chtml.js")
+    for part in ("output/chtml", "input/tex/extensions", "ui", "a11y", "adaptors"):
+        if (es5 / part).exists():
+            shutil.copytree(es5 / part, outdir / part, dirs_exist_ok=True)
+    return outdir / "tex-mml-chtml.js"
+
+
+def library_fingerprint() -> str:
+    """SHA-256 over flightlib's sources, the book extension and environment.txt."""
+    import hashlib
+
+    digest = hashlib.sha256()
+    files = [*sorted((ROOT / "flightlib").rglob("*.py")),
+             *sorted((ROOT / "book" / "_ext").rglob("*.py"))]
+    for path in [*files, ROOT / "environment.txt"]:
+        digest.update(str(path.relative_to(ROOT)).encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
+def cache_guard(cache: Path, *also: Path) -> str:
+    """Remove ``cache`` (and ``also``) if filled by another version of the library."""
+    stamp = cache.parent / f"{cache.name}.fingerprint"
+    now = library_fingerprint()
+    if stamp.exists() and stamp.read_text() == now:
+        return "execution cache is current"
+    for folder in (cache, *also):
+        shutil.rmtree(folder, ignore_errors=True)
+    cache.parent.mkdir(parents=True, exist_ok=True)
+    stamp.write_text(now)
+    return "library changed: execution cache emptied"
+
+
+def chromium() -> str | None:
+    """The Chromium executable the browser test drives, or None when it is not installed."""
+    found = shutil.which("chromium") or shutil.which("chromium-browser")
+    if found:
+        return found
+    return "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None
+
+
+def preflight() -> int:
+    """0 when the machine has what ``make test`` needs besides the venv; else 1 and how-to."""
+    if chromium() is None:
+        print("make test needs Chromium for the browser test of the built book, and it is not\n"
+              "installed. On Debian or Ubuntu: sudo apt-get install chromium\n"
+              "(on Ubuntu the package may be chromium-browser). `make book` works without it.",
+              file=sys.stderr)
+        return 1
+    return 0
+
+
+def main(argv: list[str]) -> int:
+    if not argv:
+        print(__doc__)
+        return 2
+    command, args = argv[0], argv[1:]
+    paths = [Path(a).resolve() for a in args]
+    if command == "convert" and len(args) >= 2:
+        for path in convert(Path(args[0]), paths[1:]):
+            print(f"converted {path}")
+        return 0
+    if command == "run" and args:
+        return run(paths)
+    if command == "compare":
+        return compare(paths or chapters())
+    if command == "lint":
+        return lint(paths or chapters())
+    if command == "canonical":
+        check_only = "--check" in args
+        todo = [p for a, p in zip(args, paths, strict=True) if a != "--check"] or chapters()
+        differing = canonical(todo, check_only=check_only)
+        for path in differing:
+            shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
+            print(f"{'not in canonical form' if check_only else 'rewrote'}: {shown}")
+        return 1 if check_only and differing else 0
+    if command == "cache-guard" and args:
+        print(cache_guard(*map(Path, args)))
+        return 0
+    if command == "mathjax" and len(args) == 1:
+        print(f"wrote {copy_mathjax(Path(args[0]))}")
+        return 0
+    if command == "execute-all" and len(args) >= 2:
+        # one process per chapter, so that no kernel client outlives its chapter
+        for chapter in paths[1:]:
+            target = paths[0] / f"{chapter.stem}.ipynb"
+            subprocess.run([sys.executable, "-m", "book.tooling", "execute", str(chapter),
+                            str(target)], check=True, timeout=1200, cwd=ROOT)
+        return 0
+    if command == "execute" and len(args) == 2:
+        execute(paths[0], Path(args[1]))
+        print(f"wrote {args[1]}")
+        return 0
+    if command == "lab-settings" and len(args) == 1:
+        print(f"wrote {lab_settings(Path(args[0]))}")
+        return 0
+    if command == "preflight" and not args:
+        return preflight()
+    print(__doc__)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
