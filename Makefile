@@ -85,7 +85,7 @@ bench: $(STAMP)
 
 # ruff over the Python and over each chapter's code cells (jupytext copies in $(BUILD)/lint)
 lint: $(STAMP)
-	$(BIN)/ruff check flightlib tests benchmarks book
+	$(BIN)/ruff check flightlib tests benchmarks book classroom
 	$(BIN)/python -m book.tooling lint $(CHAPTERS)
 
 canonical: $(STAMP)

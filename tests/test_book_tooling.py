@@ -26,14 +26,7 @@ kernelspec:
 ---
 """
 
-#: Set to True once the chapters have been rewritten with ``make canonical``
-#: (``python -m book.tooling canonical``); until then the round-trip test is an expected failure.
-CANONICAL_FORM_ENFORCED = False
-
-
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
-@pytest.mark.xfail(not CANONICAL_FORM_ENFORCED, strict=False,
-                   reason="chapters not yet rewritten by `make canonical`")
 def test_chapter_is_in_jupytext_canonical_form(chapter):
     # What JupyterLab writes when a chapter is opened and saved unchanged.
     text = chapter.read_text()
