@@ -105,7 +105,7 @@ def for_chapter(chapter: str, *, record: bool = True):
         path.parent.mkdir(parents=True, exist_ok=True)
         path.write_text("[]")
 
-    def check(label: str, computed, expected, *, kind: str | None = None, ref: str | None = None,
+    def check(label: str, computed, expected, *, kind: str, ref: str | None = None,
               route: str | None = None, rtol: float = 1e-9, atol: float = 0.0) -> Check:
         """Assert ``computed`` is close to ``expected`` (numpy ``isclose`` semantics, all
         elements) and record the comparison.
@@ -118,9 +118,7 @@ def for_chapter(chapter: str, *, record: bool = True):
         """
         if not isinstance(label, str) or not label:
             raise TypeError(f"label must be a non-empty string, got {label!r}")
-        if kind is None:  # transitional: chapters not yet classified record "unclassified"
-            kind, reference = "unclassified", (ref or route or "").strip()
-        elif as_choice(kind, "kind", KINDS) == "source":
+        if as_choice(kind, "kind", KINDS) == "source":
             kind = "source"
             if route is not None:
                 raise TypeError("route is for kind='cross-check'; a source check takes ref")

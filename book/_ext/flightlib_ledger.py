@@ -44,7 +44,7 @@ class ReproductionLedger(SphinxDirective):
     has_content = False
 
     def run(self):
-        from flightlib.checks import ledger_dir
+        from flightlib.checks import KINDS, ledger_dir
 
         folder = ledger_dir()
         chapters = sorted(folder.glob("*.json")) if folder.is_dir() else []
@@ -59,8 +59,7 @@ class ReproductionLedger(SphinxDirective):
             rows = json.loads(path.read_text())
             total += len(rows)
             passed += sum(r["passed"] for r in rows)
-            kinds = {kind: sum(r.get("kind", "unclassified") == kind for r in rows)
-                     for kind in ("source", "cross-check", "unclassified")}
+            kinds = {kind: sum(r["kind"] == kind for r in rows) for kind in KINDS}
             counts[doc] = kinds
             by_kind = ", ".join(f"{n} {kind}" for kind, n in kinds.items() if n)
             lines += ["", f"## {{doc}}`/{doc}`", "",
@@ -75,7 +74,7 @@ class ReproductionLedger(SphinxDirective):
                 dev = r.get("deviation")
                 dev = "-" if dev is None else f"{dev:.2g}"
                 reference = r.get("reference", "").replace("|", "\\|") or "-"
-                lines.append(f"| {k} | {label} | {r.get('kind', 'unclassified')} | {reference} | "
+                lines.append(f"| {k} | {label} | {r['kind']} | {reference} | "
                              f"{_short(r['expected'])} | "
                              f"{_short(r['computed'])} | {dev} | {tol} | "
                              f"{'passed' if r['passed'] else '**FAILED**'} |")
