@@ -11,9 +11,23 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import is_color_like
 
-from ._validation import as_array, as_flag, as_scalar
+from ._validation import as_array, as_flag, as_int, as_scalar
 
-__all__ = ["label", "splane", "stem_lines", "mark_unstable_region"]
+__all__ = ["PALETTE", "LINESTYLES", "line_cycle", "label", "splane", "stem_lines",
+           "mark_unstable_region"]
+
+#: Line colours that stay apart for readers with colour-vision deficiency: the blue,
+#: vermillion, bluish green and reddish purple of Okabe & Ito's colour-universal-design
+#: palette, indigo (Tol) and black. Each pair differs by CIEDE2000 >= 12 under the Machado et
+#: al. (2009) protanopia, deuteranopia and tritanopia simulations and in normal vision, and
+#: each has a contrast of at least 3:1 against the white page (WCAG 2.1, 1.4.11); Okabe-Ito's
+#: orange, sky blue and yellow are left out for their 2.3:1 and lower contrast.
+#: tests/test_colour_vision.py checks both.
+PALETTE = ("#0072B2", "#D55E00", "#009E73", "#CC79A7", "#332288", "#000000")
+
+#: Line styles paired with `PALETTE`, so that curves differ in more than colour (a figure
+#: printed in grey or read by a reader who cannot tell the colours apart).
+LINESTYLES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1, 1, 1)), (0, (8, 2)))
 
 
 def _axes(ax) -> Axes:
@@ -34,6 +48,35 @@ def _colour(value, name: str):
     if not is_color_like(value) or isinstance(value, (int, float)):
         raise ValueError(f"{name} must be a matplotlib colour, got {value!r:.40}")
     return value
+
+
+def line_cycle(n: int = len(PALETTE)):
+    """The first ``n`` colours of `PALETTE`, each with its own line style from `LINESTYLES`.
+
+    Give it to one axes with ``ax.set_prop_cycle(line_cycle())``, or to every later figure of
+    a notebook with ``plt.rcParams["axes.prop_cycle"] = line_cycle()`` (then the colour names
+    ``"C0"`` ... ``"C5"`` mean the `PALETTE` colours). Curves drawn without an explicit colour
+    or style then differ in both. The library itself never changes ``rcParams``.
+
+    Parameters
+    ----------
+    n : int
+        Number of colour/style pairs, 1 to ``len(PALETTE)``.
+
+    Returns
+    -------
+    cycler.Cycler
+        ``color`` and ``linestyle`` cycled together.
+
+    Examples
+    --------
+    >>> [style["color"] for style in line_cycle(2)]
+    ['#0072B2', '#D55E00']
+    """
+    from cycler import cycler
+
+    n = as_int(n, "n", low=1, high=len(PALETTE))
+    return cycler(color=list(PALETTE[:n]), linestyle=list(LINESTYLES[:n]))
 
 
 def label(ax, xlabel: str, ylabel: str, title: str | None = None, *, grid: bool = True):

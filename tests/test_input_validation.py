@@ -687,6 +687,7 @@ add(plotting.stem_lines, dict(ax=_ax, x=np.array([1.0, 2.0]), y=np.array([0.5, 0
                               color="C1", baseline=0.0),
     ndim={"x": (1,), "y": (1,)}, matched=(("x", "y"),), allow={"x": {"empty"}, "y": {"empty"}})
 add(plotting.mark_unstable_region, dict(ax=_ax, alpha=0.07), nonnegative=("alpha",))
+add(plotting.line_cycle, dict(n=4), positive=("n",))
 add(explorers.nice_limit, dict(value=0.37, floor=1e-3), positive=("floor",))
 add(explorers.Control, dict(name="zeta", label="ζ [-]", value=0.5, low=0.0, high=2.0, step=0.01,
                             kind="float", options=()),

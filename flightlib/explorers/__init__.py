@@ -312,9 +312,15 @@ class Explorer:
         out = w.interactive_output(show, sliders)
         return w.VBox([w.VBox(list(sliders.values())), out])
 
-    def sweep(self, name: str, values=None, *, interval_ms: int = 250, **fixed):
+    def sweep(self, name: str, values=None, *, interval_ms: int = 250, alt: str | None = None,
+              **fixed):
         """A kernel-free stand-in for the widget: the figure at each of ``values`` of control
         ``name`` (default: 12 points of its range), other controls at ``fixed`` or default.
+
+        The frame image carries a text alternative: ``alt`` (what the figure shows; by default
+        one made from the panels' titles and axis labels) followed by the control's current
+        value, updated as the frame changes. The slider is labelled with the control's label
+        and announces its value (``aria-valuetext``) to a screen reader.
 
         Returns
         -------
@@ -329,16 +335,20 @@ class Explorer:
         if control is None:
             raise ValueError(f"name must be one of {[c.name for c in self.controls]}, "
                              f"got {name!r}")
+        if alt is not None and (not isinstance(alt, str) or not alt.strip()):
+            raise TypeError(f"alt must be a non-empty string, got {alt!r:.40}")
         frames = list(control.grid(12) if values is None else values)
         if not frames:
             raise ValueError("values must hold at least one setting")
         title = self._sweep_title
         blank = title.get_text()
 
+        def shown(value):
+            return f"{value:.3g}" if isinstance(value, (float, np.floating)) else str(value)
+
         def frame(value):
             self.update(**{**fixed, name: value})
-            shown = f"{value:.3g}" if isinstance(value, (float, np.floating)) else value
-            title.set_text(f"{control.label} = {shown}")
+            title.set_text(f"{control.label} = {shown(value)}")
             return []
 
         anim = FuncAnimation(self.figure, frame, frames=frames, interval=interval_ms,
@@ -357,7 +367,74 @@ class Explorer:
         html = html.replace('<link rel="stylesheet"\nhref="https://maxcdn.bootstrapcdn.com/'
                             'font-awesome/4.4.0/css/font-awesome.min.css">', "")
         html = re.sub(r'<link[^>]*font-awesome[^>]*>', "", html)
-        return HTML(html)
+        description = alt.strip() if alt is not None else _figure_description(self.figure)
+        settings = [f"{control.label} = {shown(v)}" for v in frames]
+        return HTML(_accessible_animation(html, description, control.label, settings))
+
+
+def _plain(text: str) -> str:
+    """Mathtext in a matplotlib label as plain text for a screen reader ("$\\omega$" -> "ω")."""
+    greek = {"alpha": "α", "beta": "β", "gamma": "γ", "delta": "δ", "epsilon": "ε", "zeta": "ζ",
+             "eta": "η", "theta": "θ", "lambda": "λ", "mu": "μ", "nu": "ν", "xi": "ξ", "pi": "π",
+             "rho": "ρ", "sigma": "σ", "tau": "τ", "phi": "φ", "chi": "χ", "psi": "ψ",
+             "omega": "ω", "Delta": "Δ", "Lambda": "Λ", "Phi": "Φ", "Psi": "Ψ", "Omega": "Ω",
+             "Sigma": "Σ", "cdots": "...", "bullet": "•", "infty": "∞", "log": "log"}
+    text = re.sub(r"\\([A-Za-z]+)", lambda m: greek.get(m.group(1), m.group(1)), text)
+    text = text.replace("$", "").replace("{", "").replace("}", "")
+    return " ".join(text.split())
+
+
+def _figure_description(figure) -> str:
+    """A text alternative made from the panels of ``figure``: title, y against x label."""
+    panels = []
+    for ax in figure.axes:
+        if not ax.get_visible():
+            continue
+        what = " against ".join(_plain(t) for t in (ax.get_ylabel(), ax.get_xlabel()) if t)
+        heading = _plain(ax.get_title())
+        text = f"{heading}: {what}" if heading and what else heading or what
+        if text:
+            panels.append(text)
+    if not panels:
+        return "Explorer figure"
+    count = "one panel" if len(panels) == 1 else f"{len(panels)} panels"
+    return f"Explorer figure, {count}: " + "; ".join(panels)
+
+
+def _accessible_animation(html: str, description: str, label: str, settings: list[str]) -> str:
+    """Give matplotlib's ``to_jshtml`` animation a text alternative and a labelled slider.
+
+    The frame image gets ``alt`` = ``description`` plus the setting it shows, kept current by
+    a small script as the frame changes; the range input gets ``aria-label`` = ``label`` and an
+    ``aria-valuetext`` naming the setting.
+    """
+    import html as html_lib
+    import json
+
+    found = re.search(r'<img id="(_anim_img[0-9a-f]+)"', html)
+    slider = re.search(r'<input id="(_anim_slider[0-9a-f]+)"', html)
+    if found is None or slider is None:  # pragma: no cover - a changed matplotlib template
+        raise RuntimeError("matplotlib's animation template has no frame image or slider")
+    alts = [f"{description} (shown at {s}; frame {k + 1} of {len(settings)})"
+            for k, s in enumerate(settings)]
+    esc = html_lib.escape
+    html = html.replace(found.group(0), f'{found.group(0)} alt="{esc(alts[0])}"', 1)
+    html = html.replace(slider.group(0), f'{slider.group(0)} aria-label="{esc(label)}" '
+                        f'aria-valuetext="{esc(settings[0])}"', 1)
+    script = (
+        "<script>(function() {\n"
+        f"  var img = document.getElementById({json.dumps(found.group(1))});\n"
+        f"  var slider = document.getElementById({json.dumps(slider.group(1))});\n"
+        f"  var alts = {json.dumps(alts)};\n  var settings = {json.dumps(settings)};\n"
+        "  function sync() {\n    var k = parseInt(slider.value) || 0;\n"
+        "    if (k >= 0 && k < alts.length) {\n      img.alt = alts[k];\n"
+        "      slider.setAttribute('aria-valuetext', settings[k]);\n    }\n  }\n"
+        "  if (img && slider) {\n"
+        "    new MutationObserver(sync).observe(img, {attributes: true, "
+        "attributeFilter: ['src']});\n"
+        "    slider.addEventListener('input', sync);\n  }\n"
+        "})();</script>\n")
+    return html + script
 
 
 def all_explorers() -> list[type[Explorer]]:

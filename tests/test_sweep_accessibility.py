@@ -1,0 +1,46 @@
+"""The explorers' static sweeps carry a text alternative and a labelled slider (no browser).
+
+The browser-side behaviour (the alternative follows the frame) is checked by
+tests/test_accessibility.py on the built book.
+"""
+
+import re
+
+import pytest
+
+from flightlib.explorers import all_explorers
+
+CLASSES = all_explorers()
+
+
+@pytest.fixture(scope="module", params=CLASSES, ids=lambda c: c.__name__)
+def sweep_html(request):
+    explorer = request.param()
+    first = next(c for c in explorer.controls if c.kind != "choice")
+    return first, explorer.sweep(first.name, first.grid(2)).data
+
+
+def test_frame_image_has_a_text_alternative(sweep_html):
+    control, html = sweep_html
+    alt = re.search(r'<img id="_anim_img[0-9a-f]+" alt="([^"]*)"', html)
+    assert alt, "the sweep's frame image has no alt attribute"
+    text = alt.group(1)
+    assert len(text) > 40 and "Explorer figure" in text and "frame 1 of 2" in text
+    assert not re.search(r"\.(png|jpe?g|svg)\b", text), text
+    assert "$" not in text and "\\" not in text, f"mathtext left in the alt text: {text}"
+
+
+def test_slider_has_a_label_and_a_value_text(sweep_html):
+    control, html = sweep_html
+    slider = re.search(r'<input id="_anim_slider[0-9a-f]+"[^>]*>', html).group(0)
+    assert f'aria-label="{control.label}"' in slider
+    assert 'aria-valuetext="' in slider
+
+
+def test_explicit_alt_is_used_and_checked():
+    explorer = CLASSES[0]()
+    first = next(c for c in explorer.controls if c.kind != "choice")
+    html = explorer.sweep(first.name, first.grid(2), alt="Two frames of a test figure").data
+    assert 'alt="Two frames of a test figure (shown at' in html
+    with pytest.raises(TypeError, match="alt"):
+        explorer.sweep(first.name, first.grid(2), alt="  ")
