@@ -86,3 +86,38 @@ lint: $(STAMP)
 
 clean:
 	rm -rf $(BUILD) .jupyter_cache
+
+# ---- The reader's targets: the book as one PDF, accessibility, binary wheels ----------------
+# `make pdf`: the single-page build of the book (the same execution cache as `make book`, so
+# nothing is executed twice), printed by chromium to $(PDF) (tests/book_pdf.py), then checked
+# with poppler's pdftotext/pdfimages (tests/test_pdf.py). `make a11y`: axe-core over every page
+# of the built HTML book, figures' text alternatives, MathJax's assistive MathML
+# (tests/test_accessibility.py; run `make book` first). `make wheels-check`: every pin of
+# environment.txt has a binary wheel for CPython 3.11, 3.12 and 3.13 (asks PyPI; slow).
+SINGLEHTML := $(BUILD)/_build/singlehtml
+PDF := $(BUILD)/book.pdf
+# 3.11.7: several pins need Python >= 3.11.5, and pip reads a bare "3.11" as 3.11.0
+WHEEL_PYTHONS := 3.11.7 3.12 3.13
+
+.PHONY: pdf a11y wheels-check
+
+pdf: $(STAMP) $(MATHJAX)
+	$(BIN)/python -m tests.notebooks cache-guard $(BUILD)/.jupyter_cache $(BUILD)/_build
+	$(BIN)/jupyter-book build . --config book/_config.yml --toc _toc.yml \
+	    --path-output $(BUILD) --builder singlehtml -W -n --keep-going
+	$(BIN)/python -m tests.book_pdf $(SINGLEHTML) $(PDF)
+	$(BIN)/python -m pytest tests/test_pdf.py -m browser -p no:cacheprovider
+	@echo "PDF: $(CURDIR)/$(PDF), $$(pdfinfo $(PDF) | awk '/^Pages:/ {print $$2}') pages"
+
+a11y: $(STAMP)
+	$(BIN)/python -m pytest tests/test_accessibility.py -m browser -p no:cacheprovider
+
+wheels-check: $(STAMP)
+	@mkdir -p $(BUILD) && grep -v '^-e ' environment.txt > $(BUILD)/requirements-wheels.txt
+	@for version in $(WHEEL_PYTHONS); do \
+	    rm -rf $(BUILD)/wheels-check; \
+	    $(BIN)/python -m pip install --quiet --dry-run --only-binary=:all: \
+	        --python-version $$version --implementation cp --ignore-installed \
+	        --target $(BUILD)/wheels-check -r $(BUILD)/requirements-wheels.txt || exit $$?; \
+	    echo "CPython $$version: every pin of environment.txt resolves to a binary wheel"; \
+	done

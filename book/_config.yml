@@ -46,6 +46,8 @@ sphinx:
     - sphinx_exercise
   local_extensions:
     flightlib_ledger: _ext
+    # accessibility fixes (bibliography list roles) and the print style sheet (make pdf)
+    flightlib_a11y: _ext
   config:
     html_context:
       default_mode: light
@@ -63,3 +65,11 @@ sphinx:
     # MathJax ships with the book (see the Makefile), so pages render math offline
     html_static_path: ["build/mathjax"]
     mathjax_path: es5/tex-mml-chtml.js
+    # Accessibility: MathJax 3 puts a hidden MathML copy of every equation beside its
+    # rendering (assistive-mml, on by default; said here so that it stays on), which screen
+    # readers read out; the a11y menu (right click on an equation) keeps it switchable.
+    mathjax3_config:
+      options:
+        menuOptions:
+          settings:
+            assistiveMml: true

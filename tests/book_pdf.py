@@ -1,0 +1,137 @@
+"""Print the single-page build of the book to one PDF with Debian Chromium (``make pdf``).
+
+Usage: ``python -m tests.book_pdf SINGLEHTML_DIR OUT.pdf``
+
+The folder is what ``jupyter-book build --builder singlehtml`` writes: every page of the table
+of contents in one ``index.html``. It is served on loopback and opened in headless Chromium
+(the same /usr/bin/chromium as the browser tests); once MathJax has typeset every equation
+and the fonts and images have loaded, the script marks each document of the book so that the
+print style sheet (book/_ext/static/flightlib-print.css) starts it on a new page, writes a
+contents list of the chapters and their sections after the front page, and prints A4 pages
+with page numbers and a PDF outline. The explorers' sweeps print as their first frame.
+"""
+
+from __future__ import annotations
+
+import functools
+import http.server
+import shutil
+import sys
+import threading
+from pathlib import Path
+
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+
+#: runs in the page: one class per document, and the contents list
+PREPARE = r"""() => {
+  const docs = Array.from(document.querySelectorAll('span[id^="document-"]'));
+  const sections = [];
+  for (const marker of docs) {
+    let el = marker.nextElementSibling;
+    while (el && el.tagName !== 'SECTION') el = el.nextElementSibling;
+    if (el) { el.classList.add('flightlib-doc'); sections.push(el); }
+  }
+  if (!sections.length) throw new Error('no documents found in the single-page build');
+  const nav = document.createElement('nav');
+  nav.id = 'flightlib-contents';
+  nav.className = 'flightlib-doc';
+  nav.setAttribute('aria-label', 'Contents');
+  const heading = document.createElement('h1');
+  heading.textContent = 'Contents';
+  nav.appendChild(heading);
+  const list = document.createElement('ol');
+  let count = 0;
+  for (const section of sections.slice(1)) {
+    const h1 = section.querySelector('h1');
+    if (!h1) continue;
+    const item = document.createElement('li');
+    const link = document.createElement('a');
+    link.href = '#' + section.id;
+    link.textContent = h1.textContent.replace(/#$/, '').trim();
+    item.appendChild(link);
+    const subs = Array.from(section.querySelectorAll(':scope > section > h2'));
+    if (subs.length) {
+      const sublist = document.createElement('ol');
+      for (const h2 of subs) {
+        const sub = document.createElement('li');
+        const a = document.createElement('a');
+        a.href = '#' + h2.parentElement.id;
+        a.textContent = h2.textContent.replace(/#$/, '').trim();
+        sub.appendChild(a);
+        sublist.appendChild(sub);
+      }
+      item.appendChild(sublist);
+    }
+    list.appendChild(item);
+    count += 1;
+  }
+  nav.appendChild(list);
+  sections[0].after(nav);
+  // a printed page cannot be clicked: open the collapsed outputs, drop the hidden inputs
+  document.querySelectorAll('details.above-output, details.below-input').forEach(
+      d => d.setAttribute('open', ''));
+  return [sections.length, count];
+}"""
+
+FOOTER = ('<div style="font-size:8pt;width:100%;text-align:center;color:#333">'
+          '<span class="pageNumber"></span> / <span class="totalPages"></span></div>')
+
+
+class _Quiet(http.server.SimpleHTTPRequestHandler):
+    def log_message(self, *args):
+        pass
+
+
+def print_pdf(folder: Path, out: Path) -> tuple[int, int]:
+    """Print ``folder/index.html`` to ``out``; return (documents, chapters in the contents)."""
+    from playwright.sync_api import sync_playwright
+
+    if not (folder / "index.html").exists():
+        raise SystemExit(f"no single-page build at {folder}: run `make pdf`")
+    handler = functools.partial(_Quiet, directory=str(folder))
+    server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
+    threading.Thread(target=server.serve_forever, daemon=True).start()
+    url = f"http://127.0.0.1:{server.server_address[1]}/index.html"
+    try:
+        with sync_playwright() as p:
+            browser = p.chromium.launch(executable_path=CHROMIUM, args=[
+                "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+                "--disable-component-update", "--no-first-run", "--disable-sync"])
+            page = browser.new_page(viewport={"width": 1100, "height": 1400})
+            page.set_default_timeout(300_000)
+            page.goto(url, wait_until="load")
+            page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise")
+            page.evaluate("MathJax.startup.promise")
+            untypeset = page.evaluate("""Array.from(document.querySelectorAll('.math'))
+                .filter(el => !el.querySelector('mjx-container')).length""")
+            if untypeset:
+                raise SystemExit(f"{untypeset} equations were not typeset")
+            page.evaluate("window.scrollTo(0, document.body.scrollHeight)")
+            page.wait_for_function("""Array.from(document.images)
+                .every(img => img.complete && img.naturalWidth > 0)""")
+            page.evaluate("document.fonts.ready.then(() => true)")
+            docs, chapters = page.evaluate(PREPARE)
+            page.emulate_media(media="print")
+            out.parent.mkdir(parents=True, exist_ok=True)
+            page.pdf(path=str(out), format="A4", print_background=True, outline=True,
+                     tagged=True, display_header_footer=True,
+                     header_template="<span></span>", footer_template=FOOTER,
+                     margin={"top": "16mm", "bottom": "18mm", "left": "15mm", "right": "15mm"})
+            browser.close()
+    finally:
+        server.shutdown()
+        server.server_close()
+    return docs, chapters
+
+
+def main(argv: list[str]) -> int:
+    if len(argv) != 2:
+        print(__doc__)
+        return 2
+    docs, chapters = print_pdf(Path(argv[0]), Path(argv[1]))
+    print(f"wrote {argv[1]}: {docs} documents, {chapters} entries in the contents")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
