@@ -65,6 +65,10 @@ sphinx:
     # MathJax ships with the book (see the Makefile), so pages render math offline
     html_static_path: ["build/mathjax"]
     mathjax_path: es5/tex-mml-chtml.js
+    # Markdown that a cell displays (IPython.display.Markdown) is parsed as MyST, with the
+    # book's extensions: its tables become tables and its $...$ typeset math (the default,
+    # CommonMark, leaves both as raw text, which screen readers and the PDF then show)
+    nb_render_markdown_format: myst
     # Accessibility: MathJax 3 puts a hidden MathML copy of every equation beside its
     # rendering (assistive-mml, on by default; said here so that it stays on), which screen
     # readers read out; the a11y menu (right click on an equation) keeps it switchable.

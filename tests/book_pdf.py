@@ -24,6 +24,8 @@ CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
 
 #: runs in the page: one class per document, and the contents list
 PREPARE = r"""() => {
+  // in the single-page build each document follows a <span id="document-NAME"> marker, its
+  // title one heading level below the front page's (h2), its sections one below that
   const docs = Array.from(document.querySelectorAll('span[id^="document-"]'));
   const sections = [];
   for (const marker of docs) {
@@ -32,31 +34,34 @@ PREPARE = r"""() => {
     if (el) { el.classList.add('flightlib-doc'); sections.push(el); }
   }
   if (!sections.length) throw new Error('no documents found in the single-page build');
+  const text = h => h.textContent.replace(/#$/, '').trim();
+  const heading = el => el.querySelector(':scope > h1, :scope > h2, :scope > h3');
   const nav = document.createElement('nav');
   nav.id = 'flightlib-contents';
   nav.className = 'flightlib-doc';
   nav.setAttribute('aria-label', 'Contents');
-  const heading = document.createElement('h1');
-  heading.textContent = 'Contents';
-  nav.appendChild(heading);
+  const title = document.createElement('h2');
+  title.textContent = 'Contents';
+  nav.appendChild(title);
   const list = document.createElement('ol');
   let count = 0;
-  for (const section of sections.slice(1)) {
-    const h1 = section.querySelector('h1');
-    if (!h1) continue;
+  for (const section of sections) {
+    const h = heading(section);
+    if (!h) continue;
     const item = document.createElement('li');
     const link = document.createElement('a');
     link.href = '#' + section.id;
-    link.textContent = h1.textContent.replace(/#$/, '').trim();
+    link.textContent = text(h);
     item.appendChild(link);
-    const subs = Array.from(section.querySelectorAll(':scope > section > h2'));
-    if (subs.length) {
+    const subs = Array.from(section.querySelectorAll(':scope > section')).map(heading)
+        .filter(x => x);
+    if (subs.length && section.querySelector('.section-number')) {
       const sublist = document.createElement('ol');
-      for (const h2 of subs) {
+      for (const sh of subs) {
         const sub = document.createElement('li');
         const a = document.createElement('a');
-        a.href = '#' + h2.parentElement.id;
-        a.textContent = h2.textContent.replace(/#$/, '').trim();
+        a.href = '#' + sh.parentElement.id;
+        a.textContent = text(sh);
         sub.appendChild(a);
         sublist.appendChild(sub);
       }
@@ -66,8 +71,9 @@ PREPARE = r"""() => {
     count += 1;
   }
   nav.appendChild(list);
-  sections[0].after(nav);
-  // a printed page cannot be clicked: open the collapsed outputs, drop the hidden inputs
+  const first = docs[0].closest('.toctree-wrapper') || docs[0];
+  first.before(nav);
+  // a printed page cannot be clicked: open the collapsed outputs
   document.querySelectorAll('details.above-output, details.below-input').forEach(
       d => d.setAttribute('open', ''));
   return [sections.length, count];
@@ -82,23 +88,43 @@ class _Quiet(http.server.SimpleHTTPRequestHandler):
         pass
 
 
+def single_page(folder: Path) -> Path:
+    """The one page of the single-page build, copied to the top of ``folder``.
+
+    With the root document in a subfolder (``book/intro``), Sphinx writes it as
+    ``book/intro.html`` but with links relative to the top folder, and ``index.html`` as a
+    redirect to it; the copy at the top has its links resolve.
+    """
+    import re
+
+    index = folder / "index.html"
+    if not index.exists():
+        raise SystemExit(f"no single-page build at {folder}: run `make pdf`")
+    text = index.read_text(encoding="utf-8")
+    redirect = re.search(r'http-equiv="Refresh" content="0; url=([^"]+)"', text)
+    if redirect:
+        text = (folder / redirect.group(1)).read_text(encoding="utf-8")
+    page = folder / "flightlib-book.html"
+    page.write_text(text, encoding="utf-8")
+    return page
+
+
 def print_pdf(folder: Path, out: Path) -> tuple[int, int]:
-    """Print ``folder/index.html`` to ``out``; return (documents, chapters in the contents)."""
+    """Print the single-page build in ``folder`` to ``out``; return (documents, chapters)."""
     from playwright.sync_api import sync_playwright
 
-    if not (folder / "index.html").exists():
-        raise SystemExit(f"no single-page build at {folder}: run `make pdf`")
+    name = single_page(folder).name
     handler = functools.partial(_Quiet, directory=str(folder))
     server = http.server.ThreadingHTTPServer(("127.0.0.1", 0), handler)
     threading.Thread(target=server.serve_forever, daemon=True).start()
-    url = f"http://127.0.0.1:{server.server_address[1]}/index.html"
+    url = f"http://127.0.0.1:{server.server_address[1]}/{name}"
     try:
         with sync_playwright() as p:
             browser = p.chromium.launch(executable_path=CHROMIUM, args=[
                 "--no-sandbox", "--disable-gpu", "--disable-background-networking",
                 "--disable-component-update", "--no-first-run", "--disable-sync"])
             page = browser.new_page(viewport={"width": 1100, "height": 1400})
-            page.set_default_timeout(300_000)
+            page.set_default_timeout(600_000)
             page.goto(url, wait_until="load")
             page.wait_for_function("window.MathJax && MathJax.startup && MathJax.startup.promise")
             page.evaluate("MathJax.startup.promise")

@@ -19,7 +19,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from tests.test_browser import HTML, PAGES, ROOT, _open, browser, site  # noqa: F401
+from tests.test_browser import HTML, PAGES, ROOT, browser, site  # noqa: F401
 
 pytestmark = pytest.mark.browser
 
@@ -30,6 +30,18 @@ CHAPTERS = [d for d in PAGES if d.startswith("chapters/")]
 
 #: an alternative text that is only a file name or path, e.g. "../_images/3f2a...c1.png"
 FILE_NAME = re.compile(r"^\S*\.(png|jpe?g|gif|svg|webp)$", re.IGNORECASE)
+
+
+def _open(browser, url):  # noqa: F811
+    """Open ``url`` and wait for MathJax, as tests/test_browser.py does, with a patient timeout
+    (a long chapter on a loaded two-core machine took over 30 s to load)."""
+    page = browser.new_page(viewport={"width": 1280, "height": 900})
+    page.set_default_timeout(180_000)
+    response = page.goto(url, wait_until="load")
+    assert response is not None and response.ok, f"{url} answered {response and response.status}"
+    page.wait_for_function("!window.MathJax || (MathJax.startup && MathJax.startup.promise)")
+    page.evaluate("window.MathJax ? MathJax.startup.promise : null")
+    return page, []
 
 
 def _axe(page) -> dict:
