@@ -117,7 +117,10 @@ def test_every_heading_is_in_the_text(body):
     missing = []
     for doc in _documents():
         for _, heading in _markdown(doc)[0]:
-            missing += [f"{doc.name}: {f}" for f in _fragments(heading) if f not in body]
+            # hyphens left out of the comparison: pdftotext dropped the one of "Figs. 8-14"
+            # in a bold heading (and read "---" in code as "--")
+            missing += [f"{doc.name}: {f}" for f in _fragments(heading)
+                        if f.replace("-", "") not in body.replace("-", "")]
     assert not missing, f"{len(missing)} heading(s) missing from the PDF: {missing[:8]}"
 
 
