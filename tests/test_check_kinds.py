@@ -21,9 +21,7 @@ import jupytext
 import pytest
 
 from flightlib.checks import KINDS
-
-ROOT = Path(__file__).resolve().parent.parent
-CHAPTERS = sorted((ROOT / "chapters").glob("*.md"))
+from tests.conftest import CHAPTERS, ROOT
 
 
 def _check_calls(chapter: Path):

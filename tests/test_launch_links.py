@@ -11,15 +11,14 @@ clicks "Live Code": the page itself loads nothing from outside (test_browser.py'
 
 from __future__ import annotations
 
-from pathlib import Path
 from urllib.parse import parse_qs, urlsplit
 
 import pytest
 import yaml
 
+from tests.conftest import ROOT
 from tests.test_browser import PAGES, _open, browser, site  # noqa: F401 (fixtures)
 
-ROOT = Path(__file__).resolve().parent.parent
 CONFIG = yaml.safe_load((ROOT / "book" / "_config.yml").read_text())
 REPOSITORY = CONFIG["repository"]["url"].rstrip("/")
 BRANCH = CONFIG["repository"]["branch"]

@@ -18,9 +18,8 @@ import nbformat
 import pytest
 
 from classroom.student import END, START, solution_code, strip_solutions, write_handouts
+from tests.conftest import CHAPTERS
 
-ROOT = Path(__file__).resolve().parent.parent
-CHAPTERS = sorted((ROOT / "chapters").glob("*.md"))
 EXECUTED = os.environ.get("FLIGHTLIB_STUDENT_EXECUTED")
 
 
