@@ -69,4 +69,4 @@ def test_pages_are_published_from_main_only():
 def test_ci_run_installs_the_system_packages():
     text = (ROOT / ".ci" / "run").read_text()
     assert "poppler-utils" in text and "chromium" in text and "sudo" in text
-    assert "make test" in text and "make pdf a11y" in text
+    assert "make test" in text and "make pdf" in text and "make student-check" in text
