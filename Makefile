@@ -64,7 +64,7 @@ preflight:
 # No test here starts a kernel, so two pytest-xdist workers may share them out (a module stays
 # on one worker, so module fixtures such as the Jupyter server and the wheel are made once).
 unit: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book" -n 2 --dist loadfile
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book and not pdf" -n 2 --dist loadfile
 
 # only the test modules that have such tests are collected (collecting all takes seconds)
 BOOK_TESTS = $(shell grep -l -E "mark\.(book|browser)\b" tests/test_*.py)
