@@ -31,7 +31,10 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-__all__ = ["Control", "Explorer", "MODEL_ERRORS", "nice_limit", "all_explorers"]
+from .._validation import as_flag
+
+__all__ = ["Control", "Explorer", "LiveFigure", "MODEL_ERRORS", "nice_limit",
+           "all_explorers"]
 
 #: Exceptions that mean "these control values are outside the model", shown as a message.
 #: Anything else escaping ``compute`` is a bug and propagates.
@@ -140,15 +143,15 @@ class Control:
         if self.kind == "int":
             return w.IntSlider(value=int(self.value), min=int(self.low), max=int(self.high),
                                step=int(self.step or 1), description=self.label,
-                               continuous_update=False, style=style, layout=layout)
+                               continuous_update=True, style=style, layout=layout)
         if self.kind == "log":
             lo, hi = np.log10(self.low), np.log10(self.high)
             return w.FloatLogSlider(value=float(self.value), base=10, min=lo, max=hi,
                                     step=self.step or (hi - lo) / 100, description=self.label,
-                                    continuous_update=False, style=style, layout=layout)
+                                    continuous_update=True, style=style, layout=layout)
         return w.FloatSlider(value=float(self.value), min=self.low, max=self.high,
                              step=self.step or (self.high - self.low) / 100,
-                             description=self.label, continuous_update=False,
+                             description=self.label, continuous_update=True,
                              readout_format=".3g", style=style, layout=layout)
 
 
@@ -161,23 +164,39 @@ class Explorer:
 
     controls: tuple[Control, ...] = ()
     figsize: tuple[float, float] = (9.0, 5.0)
-    dpi: int = 80
+    #: 100 dots per inch: a figure 11 inches wide fills a notebook 1280 px wide at one image
+    #: pixel per screen pixel, and the 12-point text of `RC` is 17 px high, readable on a
+    #: classroom projector from the back of the room.
+    dpi: int = 100
+    #: Text sizes of every explorer figure [pt].
+    RC = {"font.size": 12.0, "axes.titlesize": 12.0, "axes.labelsize": 12.0,
+          "xtick.labelsize": 11.0, "ytick.labelsize": 11.0, "legend.fontsize": 11.0,
+          "figure.titlesize": 13.0}
+    #: True while a live figure draws a draft during a drag; ``compute`` may then use a
+    #: coarser grid (set only by `LiveFigure`; the static sweep and the tests see False).
+    drafting: bool = False
 
     def __init__(self):
-        self.figure = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained")
-        FigureCanvasAgg(self.figure)
-        self.setup(self.figure)
+        import matplotlib
+
+        with matplotlib.rc_context(self.RC):
+            self.figure = Figure(figsize=self.figsize, dpi=self.dpi, layout="constrained")
+            FigureCanvasAgg(self.figure)
+            self.setup(self.figure)
+            for ax in self.figure.axes:  # ticks made later (at a draw) keep these sizes
+                ax.tick_params(which="both", labelsize=self.RC["xtick.labelsize"])
         # a (blank) figure title, so that the layout reserves the room `sweep` writes in
-        self._sweep_title = self.figure.suptitle(self.figure.get_suptitle() or " ", fontsize=10)
-        self._message = self.figure.text(
-            0.5, 0.5, "", ha="center", va="center", wrap=True, fontsize=11, zorder=100,
-            bbox={"boxstyle": "round", "fc": "lightyellow", "ec": "0.5"}, visible=False)
-        self.message: str | None = None
-        self.update()
-        # Lay the figure out once, then freeze it: constrained layout costs two thirds of a
-        # redraw, and the axes of an explorer do not move between updates.
-        self.figure.canvas.draw()
-        self.figure.set_layout_engine("none")
+            self._sweep_title = self.figure.suptitle(self.figure.get_suptitle() or " ",
+                                                     fontsize=self.RC["figure.titlesize"])
+            self._message = self.figure.text(
+                0.5, 0.5, "", ha="center", va="center", wrap=True, fontsize=13, zorder=100,
+                bbox={"boxstyle": "round", "fc": "lightyellow", "ec": "0.5"}, visible=False)
+            self.message: str | None = None
+            self.update()
+            # Lay the figure out once, then freeze it: constrained layout costs two thirds of
+            # a redraw, and the axes of an explorer do not move between updates.
+            self.figure.canvas.draw()
+            self.figure.set_layout_engine("none")
 
     # -- to be provided by subclasses -------------------------------------------------
     def setup(self, fig: Figure) -> None:  # pragma: no cover - abstract
@@ -201,6 +220,8 @@ class Explorer:
         Returns ``None`` on success, or the message shown in the figure when the values are
         outside the model.
         """
+        import matplotlib
+
         unknown = set(values) - {c.name for c in self.controls}
         if unknown:
             raise TypeError(f"unknown control(s) {sorted(unknown)}; this explorer has "
@@ -210,7 +231,8 @@ class Explorer:
         try:
             with np.errstate(over="raise", divide="raise", invalid="raise", under="ignore"):
                 result = self.compute(**merged)
-            self.draw(result)
+            with matplotlib.rc_context(self.RC):  # a legend made in draw gets the RC sizes
+                self.draw(result)
         except MODEL_ERRORS as exc:
             self.message = f"No result at these settings:\n{exc}"
             self._message.set_text(self.message)
@@ -269,16 +291,20 @@ class Explorer:
             if a.get_visible():
                 (a.axes or self.figure).draw_artist(a)
 
-    def png(self) -> bytes:
-        """The figure as PNG bytes, from the canvas after a `render` (what the widget shows)."""
+    def png(self, full: bool = False) -> bytes:
+        """The figure as PNG bytes (what the live widget shows), after a `render`, or after a
+        full ``canvas.draw()`` if ``full`` (the pixels of a static `sweep` frame)."""
         import io
 
         from PIL import Image
 
-        self.render()
+        if as_flag(full, "full"):
+            self.figure.canvas.draw()
+        else:
+            self.render()
         buf = io.BytesIO()
-        Image.fromarray(np.asarray(self.figure.canvas.buffer_rgba())).save(buf, format="png",
-                                                                            compress_level=1)
+        rgb = np.asarray(self.figure.canvas.buffer_rgba())[..., :3]  # opaque: drop alpha
+        Image.fromarray(rgb).save(buf, format="png", compress_level=1)
         return buf.getvalue()
 
     def timed_update(self, **values) -> float:
@@ -299,18 +325,24 @@ class Explorer:
         return [dict(zip(names, combo, strict=True)) for combo in itertools.product(*grids)]
 
     def widget(self):
-        """The live app: the controls above the figure, redrawn on every change."""
+        """The live app: the controls above the figure, which follows the sliders as they move.
+
+        The sliders send their value continuously while dragged. The figure is one
+        ``ipywidgets.Image`` whose PNG is replaced in place (the output area never grows or
+        flickers), driven by `LiveFigure`: a change only records the newest values and
+        schedules one redraw on the kernel's event loop if none is pending, so a redraw always
+        draws the newest values and stale ones are dropped. While the sliders move the redraw
+        is a draft (blitted, and coarser where the explorer's ``draft`` grid says so); once
+        they rest for `LiveFigure.settle_s` the same values are drawn again in full, which is
+        the figure the static `sweep` shows.
+        """
         import ipywidgets as w
-        from IPython.display import Image, display
 
         sliders = {c.name: c.widget() for c in self.controls}
-
-        def show(**values):
-            self.update(**values)
-            display(Image(data=self.png(), format="png"))
-
-        out = w.interactive_output(show, sliders)
-        return w.VBox([w.VBox(list(sliders.values())), out])
+        live = LiveFigure(self, sliders)
+        box = w.VBox([w.VBox(list(sliders.values())), live.image])
+        box.live = live           # the tests and benchmarks read its counters
+        return box
 
     def sweep(self, name: str, values=None, *, interval_ms: int = 250, **fixed):
         """A kernel-free stand-in for the widget: the figure at each of ``values`` of control
@@ -358,6 +390,141 @@ class Explorer:
                             'font-awesome/4.4.0/css/font-awesome.min.css">', "")
         html = re.sub(r'<link[^>]*font-awesome[^>]*>', "", html)
         return HTML(html)
+
+
+def _running_loop():
+    """The event loop running this code (the kernel's, inside a comm handler), or None."""
+    import asyncio
+
+    try:
+        return asyncio.get_running_loop()
+    except RuntimeError:
+        return None
+
+
+def _shown(value) -> str:
+    """A control value as the live figure's caption writes it (12 significant digits)."""
+    if isinstance(value, (float, np.floating)):
+        return format(float(value), ".12g")
+    return str(value)
+
+
+class LiveFigure:
+    """The figure of a live explorer, redrawn as its sliders move, never behind them.
+
+    ipykernel handles the comm messages of the sliders one after another on its shell
+    channel. A slider observer that drew at once would draw every value the browser sent,
+    in order, however late; this one only records the newest values and, if no redraw is
+    pending, schedules one on the kernel's event loop (``call_soon``). Values that arrive
+    before that redraw runs replace each other, so the redraw draws the newest and the
+    stale ones are never drawn. (The browser side keeps at most one update of a slider in
+    flight, so while a redraw runs only the newest value waits.)
+
+    A redraw during a drag is a draft: ``explorer.drafting`` is True (an explorer may then
+    compute on a coarser grid) and the figure is blitted (`Explorer.render`). When no change
+    has come for `settle_s` seconds, the same values are drawn again in full, with a full
+    ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at those values.
+    Outside an event loop (a plain script, the tests) every change is drawn in full at once.
+
+    Parameters
+    ----------
+    explorer : Explorer
+        The explorer to draw.
+    sliders : dict
+        Control name -> ipywidgets control; their ``value`` traits are observed.
+
+    Attributes
+    ----------
+    image : ipywidgets.Image
+        The figure. Besides ``flightlib-live-figure``, its ``<img>`` carries the class
+        ``flightlib-shows:`` + the URL-quoted `shown`, set in the same message as the pixels,
+        so that a page can tell which values an image shows.
+    shown : str
+        The control values of the current image, ``caption(values)``.
+    frames : int
+        PNG frames sent so far (drafts and full frames).
+    changes : int
+        Slider changes received so far.
+    cpu_s : list of float
+        CPU seconds of each frame (compute, draw and PNG encoding).
+    """
+
+    #: Seconds without a change after which a draft is redrawn in full.
+    settle_s = 0.25
+
+    def __init__(self, explorer: Explorer, sliders: dict):
+        import ipywidgets as w
+
+        if not isinstance(explorer, Explorer):
+            raise TypeError(f"explorer must be an Explorer, got {type(explorer).__name__}")
+        self.explorer = explorer
+        self.sliders = dict(sliders)
+        unknown = set(self.sliders) - {c.name for c in explorer.controls}
+        if unknown:
+            raise ValueError(f"sliders name unknown controls {sorted(unknown)}")
+        self.frames = 0
+        self.changes = 0
+        self.cpu_s: list[float] = []
+        self._scheduled = False
+        self._draft_shown = False
+        self.latest = self._values()
+        width, height = explorer.figure.canvas.get_width_height()
+        self.image = w.Image(format="png", width=width, height=height,
+                             layout=w.Layout(max_width="100%", height="auto"))
+        self._send(draft=False)
+        for slider in self.sliders.values():
+            slider.observe(self._changed, names="value")
+
+    def _values(self) -> dict:
+        return {name: slider.value for name, slider in self.sliders.items()}
+
+    def caption(self, values: dict) -> str:
+        """What the image at ``values`` shows: ``"label = value; ..."`` for every control, in
+        the order of ``explorer.controls``, floats to 12 significant digits."""
+        merged = {**self.explorer.defaults, **values}
+        return "; ".join(f"{c.label} = {_shown(merged[c.name])}" for c in self.explorer.controls)
+
+    def _changed(self, change) -> None:
+        self.latest = self._values()
+        self.changes += 1
+        if self._scheduled:
+            return                   # the pending redraw will draw these values
+        loop = _running_loop()
+        if loop is None:
+            self._send(draft=False)
+            return
+        self._scheduled = True
+        loop.call_soon(self._redraw, loop)
+
+    def _redraw(self, loop) -> None:
+        self._scheduled = False
+        self._send(draft=True)
+        loop.call_later(self.settle_s, self._settle, self.changes)
+
+    def _settle(self, changes: int) -> None:
+        if changes == self.changes and not self._scheduled and self._draft_shown:
+            self._send(draft=False)
+
+    def _send(self, draft: bool) -> None:
+        c0 = time.process_time()
+        values = dict(self.latest)
+        explorer = self.explorer
+        explorer.drafting = draft
+        try:
+            explorer.update(**values)
+            png = explorer.png(full=not draft)
+        finally:
+            explorer.drafting = False
+        from urllib.parse import quote
+
+        self.shown = self.caption(values)
+        with self.image.hold_sync():  # one message: the pixels and what they show
+            self.image.value = png
+            self.image._dom_classes = ("flightlib-live-figure",
+                                       "flightlib-shows:" + quote(self.shown, safe=""))
+        self._draft_shown = draft
+        self.frames += 1
+        self.cpu_s.append(time.process_time() - c0)
 
 
 def all_explorers() -> list[type[Explorer]]:

@@ -1,0 +1,345 @@
+"""Slider drags on the live explorers in a real JupyterLab, measured in the page.
+
+One JupyterLab is started on loopback (a token, a scratch settings folder that makes Markdown
+open as a jupytext notebook, no windowing), and headless chromium (playwright) opens every
+chapter with an explorer, one after another, runs all its cells, and drags the explorer's
+first slider with the mouse across most of its track in about two seconds. The page itself
+timestamps (``performance.now()``) every value the slider takes (noUiSlider's ``slide``
+event, fired by the pointer move) and every image that loads in the explorer's figure (the
+``load`` event of its ``<img>``; the kernel names the values it drew in a class of the
+image, see `LiveFigure`). From these, per explorer:
+
+* distinct frames: images showing distinct values that loaded during the drag;
+* frames per second: distinct frames / drag duration;
+* lag: for each of those frames, the time from the input event at which the slider took the
+  value the frame shows to the frame's load; the median is printed;
+* settle: from the release to the first image that shows the released value, and whether
+  any image showing another value came after it (a stale frame replayed);
+* kernel CPU per frame: the CPU seconds the kernel spent per frame (compute, draw, PNG),
+  read from the explorer's `LiveFigure` afterwards.
+
+``main()`` prints the table (``make bench``); ``tests/test_lab_drag.py`` runs the same
+session and asserts only that each explorer showed a frame and settled on the released value.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import re
+import secrets
+import shutil
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+import urllib.error
+import urllib.request
+from contextlib import contextmanager
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parent.parent
+CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+DRAG_S = 2.0          # duration of the drag
+MOVE_DT = 1 / 60      # one pointer move per display frame
+SETTLE_WAIT_S = 3.0   # how long after the release the page is watched
+
+#: Lab settings the session uses. The default viewer is the one `make lab` sets (jupytext's
+#: notebook for Markdown); no windowing, so every cell's widgets stay in the page; no news.
+LAB_SETTINGS = {
+    "@jupyterlab/docmanager-extension/plugin.jupyterlab-settings": {
+        "defaultViewers": {"markdown": "Jupytext Notebook", "myst": "Jupytext Notebook"},
+        "autosave": False},
+    "@jupyterlab/notebook-extension/tracker.jupyterlab-settings": {"windowingMode": "none"},
+    "@jupyterlab/apputils-extension/notification.jupyterlab-settings": {
+        "fetchNews": "false", "checkForUpdates": False},
+}
+
+PROBE_JS = """
+(box) => {
+  const img = box.querySelector('img.widget-image');
+  const track = box.querySelector('.noUi-target');
+  const probe = {inputs: [], frames: [], down: null, up: null};
+  track.noUiSlider.on('slide.probe', (values, handle, unencoded) => {
+    probe.inputs.push([performance.now(), unencoded[handle]]);
+  });
+  const shows = () => {
+    const c = [...img.classList].find(k => k.startsWith('flightlib-shows:'));
+    return c ? decodeURIComponent(c.slice('flightlib-shows:'.length)) : '';
+  };
+  const byUrl = new Map();
+  new MutationObserver(() => byUrl.set(img.src, shows()))
+    .observe(img, {attributes: true, attributeFilter: ['src', 'class']});
+  img.addEventListener('load', () => {
+    probe.frames.push([performance.now(), byUrl.get(img.src) ?? shows()]);
+  });
+  window.addEventListener('mousedown', () => { probe.down = performance.now(); }, true);
+  window.addEventListener('mouseup', () => { probe.up = performance.now(); }, true);
+  window.__dragProbe = probe;
+  return true;
+}
+"""
+
+
+def chapters_with_explorers() -> list[tuple[Path, str]]:
+    """(chapter, explorer class name) for every chapter that builds an explorer widget."""
+    found = []
+    for path in sorted((ROOT / "chapters").glob("*.md")):
+        match = re.search(r"=\s*(\w+Explorer)\(\)", path.read_text())
+        if match and ".widget()" in path.read_text():
+            found.append((path, match.group(1)))
+    return found
+
+
+def _explorer_class(name: str):
+    from flightlib.explorers import all_explorers
+
+    return next(cls for cls in all_explorers() if cls.__name__ == name)
+
+
+def _free_port() -> int:
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        return sock.getsockname()[1]
+
+
+@contextmanager
+def jupyter_lab():
+    """A JupyterLab on loopback serving the repository; yields (base url, token, runtime
+    folder, where the kernels' connection files are)."""
+    port, token = _free_port(), secrets.token_hex(16)
+    with tempfile.TemporaryDirectory(prefix="lab-drag-") as tmp:
+        tmp = Path(tmp)
+        for name, data in LAB_SETTINGS.items():
+            target = tmp / "settings" / name
+            target.parent.mkdir(parents=True, exist_ok=True)
+            target.write_text(json.dumps(data))
+        env = {**os.environ, "JUPYTER_RUNTIME_DIR": str(tmp / "runtime"),
+               "JUPYTERLAB_SETTINGS_DIR": str(tmp / "settings"),
+               "JUPYTERLAB_WORKSPACES_DIR": str(tmp / "workspaces")}
+        env.pop("MPLBACKEND", None)
+        log_path = tmp / "lab.log"
+        with open(log_path, "wb") as log:
+            proc = subprocess.Popen(
+                [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1",
+                 f"--port={port}", f"--IdentityProvider.token={token}",
+                 f"--ServerApp.root_dir={ROOT}", "--ServerApp.port_retries=0", "--allow-root"],
+                stdout=log, stderr=subprocess.STDOUT, env=env)
+            base = f"http://127.0.0.1:{port}"
+            try:
+                deadline = time.monotonic() + 90
+                while True:
+                    try:
+                        urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2)
+                        break
+                    except (urllib.error.URLError, ConnectionError):
+                        if proc.poll() is not None or time.monotonic() > deadline:
+                            out = log_path.read_text(errors="replace")[-3000:]
+                            raise RuntimeError(f"jupyter lab did not start:\n{out}") from None
+                        time.sleep(0.3)
+                yield base, token, tmp / "runtime"
+            finally:
+                proc.terminate()
+                try:
+                    proc.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.wait()
+
+
+def _shutdown_kernels(base: str, token: str) -> None:
+    with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
+        kernels = json.loads(r.read())
+    for k in kernels:
+        req = urllib.request.Request(f"{base}/api/kernels/{k['id']}?token={token}",
+                                     method="DELETE")
+        urllib.request.urlopen(req, timeout=30)
+
+
+def _matches(value: float, unencoded: float, kind: str) -> bool:
+    import math
+
+    if kind == "log":
+        return value > 0 and abs(math.log10(value) - unencoded) < 1e-9
+    return abs(value - unencoded) <= 1e-9 * max(1.0, abs(value))
+
+
+def analyse(probe: dict, kind: str, index: int, cpu_s: list[float] | None = None) -> dict:
+    """Figures of one drag from the page's records (see the module docstring); ``kind`` is
+    the dragged control's kind, ``index`` its place in `LiveFigure.caption`."""
+    inputs = probe["inputs"]                   # [t, slider units]
+    frames = []                                # [t, value of the first control shown]
+    for t, title in probe["frames"]:
+        first = title.split("; ")[index]
+        frames.append((t, float(first.rsplit(" = ", 1)[1])))
+    t0 = inputs[0][0] if inputs else probe["down"]
+    t_up = probe["up"]
+    during = [(t, v) for t, v in frames if t0 <= t <= t_up]
+    distinct = len({v for _, v in during})
+    lags = []
+    for t, v in during:
+        # the start of the last run of input events at this value before the frame
+        start, prev = None, False
+        for ti, u in inputs:
+            if ti > t:
+                break
+            hit = _matches(v, u, kind)
+            if hit and not prev:
+                start = ti
+            prev = hit
+        if start is not None:
+            lags.append(t - start)
+    released = inputs[-1][1] if inputs else None
+    settle, stale = None, False
+    if released is not None:
+        after = [(t, v) for t, v in frames if t >= inputs[-1][0]]
+        for t, v in after:
+            if settle is None and _matches(v, released, kind):
+                settle = t - t_up
+            elif settle is not None and not _matches(v, released, kind):
+                stale = True
+    last_ok = bool(frames) and released is not None and _matches(frames[-1][1], released, kind)
+    duration = (t_up - t0) / 1e3 if t_up and t0 else float("nan")
+    return {
+        "inputs": len(inputs), "values": len({u for _, u in inputs}), "distinct": distinct,
+        "fps": distinct / duration if duration else float("nan"), "duration_s": duration,
+        "lag_ms": statistics.median(lags) if lags else float("nan"),
+        "settle_ms": settle, "stale_replay": stale, "last_shows_release": last_ok,
+        "cpu_ms": 1e3 * statistics.median(cpu_s) if cpu_s else float("nan"),
+    }
+
+
+def _drag(page, box) -> None:
+    track = box.locator(".noUi-target").first
+    handle = box.locator(".noUi-handle").first
+    tb, hb = track.bounding_box(), handle.bounding_box()
+    y = hb["y"] + hb["height"] / 2
+    x_start = hb["x"] + hb["width"] / 2
+    left = x_start < tb["x"] + tb["width"] / 2
+    x_end = tb["x"] + (0.95 if left else 0.05) * tb["width"]
+    page.mouse.move(x_start, y)
+    page.mouse.down()
+    n = int(DRAG_S / MOVE_DT)
+    t_start = time.monotonic()
+    for k in range(1, n + 1):
+        page.mouse.move(x_start + (x_end - x_start) * k / n, y)
+        pause = t_start + k * MOVE_DT - time.monotonic()
+        if pause > 0:
+            time.sleep(pause)
+    page.mouse.up()
+
+
+KERNEL_CPU = """
+import json as _json, gc as _gc
+from flightlib.explorers import LiveFigure as _LF
+_live = [o for o in _gc.get_objects() if isinstance(o, _LF)]
+print(_json.dumps(_live[-1].cpu_s if _live else []))
+"""
+
+
+def _kernel_cpu(base: str, token: str, runtime: Path) -> list[float]:
+    """CPU seconds per frame recorded by the chapter's LiveFigure, read through a new
+    client connection to the running kernel."""
+    import jupyter_client
+
+    with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
+        kernels = json.loads(r.read())
+    if not kernels:
+        return []
+    files = sorted(runtime.rglob(f"kernel-{kernels[0]['id']}.json"))
+    if not files:
+        return []
+    client = jupyter_client.BlockingKernelClient(connection_file=str(files[0]))
+    client.load_connection_file()
+    client.start_channels()
+    try:
+        out = []
+        client.execute_interactive(KERNEL_CPU, timeout=30, output_hook=lambda m: out.append(
+            m["content"].get("text", "")) if m["msg_type"] == "stream" else None)
+        return json.loads("".join(out) or "[]")
+    finally:
+        client.stop_channels()
+
+
+def run_session(chapters=None, log=print) -> list[dict]:
+    """Drive one JupyterLab session over ``chapters`` (default: every chapter with an
+    explorer) and return one record per explorer (``analyse`` plus its names)."""
+    from playwright.sync_api import sync_playwright
+
+    chapters = chapters_with_explorers() if chapters is None else chapters
+    records = []
+    with jupyter_lab() as (base, token, runtime), sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=[
+            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+            "--disable-component-update", "--no-first-run", "--disable-sync"])
+        page = browser.new_page(viewport={"width": 1280, "height": 1000})
+        errors: list[str] = []
+        page.on("pageerror", lambda exc: errors.append(str(exc)))
+        for path, cls_name in chapters:
+            t_open = time.monotonic()
+            rel = path.relative_to(ROOT).as_posix()
+            page.goto(f"{base}/lab/tree/{rel}?reset&token={token}", wait_until="load")
+            page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
+            page.locator(".jp-Notebook").first.click(position={"x": 5, "y": 5})
+            page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+            page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+            page.wait_for_function("""() => {
+                const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
+                  .map(e => e.textContent);
+                return p.length > 0 && p.every(t => /\\[\\d+\\]/.test(t))
+                  && document.querySelector('img.widget-image') !== null; }""",
+                                   timeout=600_000, polling=500)
+            t_run = time.monotonic() - t_open
+            box = page.locator("img.widget-image").first.locator(
+                "xpath=ancestor::div[contains(@class,'widget-vbox')][last()]")
+            box.evaluate("(el) => el.scrollIntoView({block: 'start'})")
+            page.wait_for_timeout(500)
+            box.evaluate(PROBE_JS)
+            _drag(page, box)
+            page.wait_for_timeout(int(1e3 * SETTLE_WAIT_S))
+            probe = page.evaluate("window.__dragProbe")
+            cls = _explorer_class(cls_name)
+            control = next(c for c in cls.controls if c.kind != "choice")
+            record = analyse(probe, control.kind, cls.controls.index(control),
+                             _kernel_cpu(base, token, runtime))
+            record.update(chapter=path.stem, explorer=cls_name, control=control.name,
+                          run_s=t_run, page_errors=list(errors), probe=probe)
+            errors.clear()
+            records.append(record)
+            log(f"{path.stem}: {cls_name}.{control.name}: {record['distinct']} frames, "
+                f"{record['fps']:.1f}/s, lag {record['lag_ms']:.0f} ms "
+                f"(chapter ran in {t_run:.0f} s)")
+            _shutdown_kernels(base, token)
+        browser.close()
+    return records
+
+
+def table(records: list[dict]) -> str:
+    head = (f"{'explorer':24s} {'slider':10s} {'inputs':>6s} {'frames':>6s} {'fps':>5s} "
+            f"{'lag ms':>6s} {'settle ms':>9s} {'CPU ms':>6s}  replay  verdict")
+    lines = [head]
+    for r in records:
+        ok = r["fps"] >= 8 and r["lag_ms"] < 100
+        settle = "never" if r["settle_ms"] is None else f"{r['settle_ms']:.0f}"
+        lines.append(f"{r['explorer']:24s} {r['control']:10s} {r['inputs']:6d} "
+                     f"{r['distinct']:6d} {r['fps']:5.1f} {r['lag_ms']:6.0f} {settle:>9s} "
+                     f"{r['cpu_ms']:6.1f}  {'YES' if r['stale_replay'] else 'no':6s}  "
+                     f"{'ok' if ok else 'UNDER'}")
+    return "\n".join(lines)
+
+
+def main() -> None:
+    print("Drags in a real JupyterLab (targets: >= 8 distinct frames/s, median lag < 100 ms)")
+    print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
+    t0 = time.monotonic()
+    records = run_session(log=lambda s: print("  " + s, flush=True))
+    print(table(records))
+    print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())}; "
+          f"session took {time.monotonic() - t0:.0f} s")
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT))
+    main()
