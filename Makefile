@@ -63,7 +63,8 @@ unit: $(STAMP)
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser"
 
 browser: $(STAMP)
-	$(BIN)/python -m pytest tests/test_browser.py tests/test_executed_chapters.py -m browser \
+	$(BIN)/python -m pytest tests/test_browser.py tests/test_executed_chapters.py \
+	    tests/test_lab_drag.py -m browser \
 	    -p no:cacheprovider
 
 # Each chapter is converted by jupytext into $(NBDIR) and executed cell by cell by nbval.

@@ -83,3 +83,98 @@ def test_control_spec_validation():
         Control("a", "a", 1.0, 0.0, 2.0, kind="slider")
     with pytest.raises(ValueError, match="log control"):
         Control("a", "a", 1.0, 0.0, 2.0, kind="log")
+
+
+# -- the live figure ---------------------------------------------------------------------
+def _first_slider(explorer):
+    return next(c for c in explorer.controls if c.kind != "choice")
+
+
+def _values_along(control, n):
+    if control.kind == "log":
+        return [float(v) for v in np.geomspace(control.low, control.high, n)]
+    if control.kind == "int":
+        return sorted({int(v) for v in np.linspace(control.low, control.high, n).round()})
+    return [float(v) for v in np.linspace(control.low, control.high, n)]
+
+
+def test_live_figure_draws_each_change_at_once_outside_an_event_loop(explorer):
+    box = explorer.widget()
+    live = box.live
+    control = _first_slider(explorer)
+    slider = live.sliders[control.name]
+    value = _values_along(control, 3)[-1]
+    frames = live.frames
+    slider.value = value
+    assert live.frames == frames + 1
+    assert f"{control.label} = " in live.shown
+    assert live.image.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert any(k.startswith("flightlib-shows:") for k in live.image._dom_classes)
+
+
+def test_live_figure_coalesces_a_burst_of_changes(explorer):
+    """In the kernel (an event loop), a burst of slider changes gives one draft of the newest
+    values, then, once they rest, one full frame of the same values: no stale frame."""
+    import asyncio
+
+    box = explorer.widget()
+    live = box.live
+    control = _first_slider(explorer)
+    slider = live.sliders[control.name]
+    burst = _values_along(control, 6)[1:]
+
+    async def drag():
+        frames = live.frames
+        for value in burst:
+            slider.value = value
+        assert live.frames == frames, "a change was drawn synchronously"
+        await asyncio.sleep(0)          # the one scheduled redraw runs
+        await asyncio.sleep(0.01)
+        draft = live.frames
+        shown_draft = live.shown
+        await asyncio.sleep(live.settle_s + 0.2)
+        return frames, draft, shown_draft
+
+    frames, draft, shown_draft = asyncio.run(drag())
+    assert draft == frames + 1, f"{draft - frames} frames for a burst of {len(burst)} changes"
+    assert live.frames == draft + 1, "no full frame once the slider rested"
+    expected = live.caption({control.name: slider.value})
+    assert shown_draft == live.shown == expected
+
+
+def _pixels(png: bytes) -> np.ndarray:
+    import io
+
+    from PIL import Image
+
+    return np.asarray(Image.open(io.BytesIO(png)).convert("RGB")).astype(int)
+
+
+def test_live_figure_at_rest_is_the_static_sweep_frame(explorer):
+    """The live image at rest and the static sweep's frame at the same setting are the same
+    figure: identical pixels everywhere outside the band of the sweep's title (the sweep
+    writes the swept value there; the live figure leaves it blank, its sliders show it)."""
+    import base64
+    import re
+
+    control = _first_slider(explorer)
+    value = _values_along(control, 3)[1]
+    html = explorer.sweep(control.name, [value]).data
+    match = re.search(r'data:image/png;base64,([^"]+)"', html)
+    assert match, "no PNG frame in the sweep"
+    sweep = _pixels(base64.b64decode(re.sub(r"[\\\s]", "", match.group(1))))
+    box = explorer.widget()
+    box.live.sliders[control.name].value = value
+    live = _pixels(box.live.image.value)
+    assert sweep.shape == live.shape
+    height = live.shape[0]
+    title = explorer._sweep_title
+    explorer._sweep_title.set_text(f"{control.label} = {value}")   # room it takes when set
+    bbox = title.get_window_extent(explorer.figure.canvas.get_renderer())
+    title.set_text(" ")
+    top, bottom = int(height - bbox.y1) - 2, int(height - bbox.y0) + 2
+    mask = np.ones(height, bool)
+    mask[max(top, 0):bottom] = False
+    differ = np.any(sweep[mask] != live[mask], axis=-1)
+    assert not differ.any(), (f"{int(differ.sum())} pixels differ outside the title band "
+                              f"(rows {top}-{bottom} of {height} excluded)")
