@@ -31,10 +31,9 @@ import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
-from .._validation import as_flag
+from .._validation import as_flag, as_int
 
-__all__ = ["Control", "Explorer", "LiveFigure", "MODEL_ERRORS", "nice_limit",
-           "all_explorers"]
+__all__ = ["Control", "Explorer", "MODEL_ERRORS", "nice_limit", "all_explorers"]
 
 #: Exceptions that mean "these control values are outside the model", shown as a message.
 #: Anything else escaping ``compute`` is a bug and propagates.
@@ -207,6 +206,24 @@ class Explorer:
 
     def draw(self, result) -> None:  # pragma: no cover - abstract
         raise NotImplementedError
+
+    def strip_text(self, rows: int, fontsize: float = 11.0):
+        """A text along the bottom of the figure, below every axes (call it in ``setup``).
+
+        The constrained layout is told to leave ``rows`` lines of ``fontsize`` free at the
+        bottom, so readouts written there never cover a curve. Returns the (empty) Text.
+        """
+        rows = as_int(rows, "rows", low=1)
+        height = (rows * 1.3 * fontsize / 72 + 0.12) / self.figure.get_figheight()
+        from matplotlib.layout_engine import ConstrainedLayoutEngine
+
+        engine = self.figure.get_layout_engine()
+        if isinstance(engine, ConstrainedLayoutEngine):  # else the subclass places its axes
+            engine.set(rect=(0.0, height, 1.0, 1.0 - height))
+        text = self.figure.text(0.01, 0.06 / self.figure.get_figheight(), "", ha="left",
+                                va="bottom", fontsize=fontsize, family="monospace")
+        text.set_in_layout(False)
+        return text
 
     # -- shared behaviour -------------------------------------------------------------
     @property

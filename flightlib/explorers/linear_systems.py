@@ -29,7 +29,7 @@ class SecondOrderExplorer(Explorer):
         Control("zeta", "ζ [-]", 0.3, 0.0, 2.0, 0.01),
         Control("omega_n", "ω_n [rad/s]", 1.0, 0.3, 5.0, kind="log"),
     )
-    figsize = (11.0, 6.2)
+    figsize = (11.0, 7.2)
     S_XLIM = (-6.0, 1.5)
     S_YLIM = (-5.5, 5.5)
     n_time = 240
@@ -96,9 +96,7 @@ class SecondOrderExplorer(Explorer):
             ax.set_yticks(yt)
             ax.xaxis.set_minor_locator(NullLocator())
             ax.set_title(ax.get_title(), y=1.0, pad=4)
-        self.info = self.ax_s.text(0.03, 0.97, "", transform=self.ax_s.transAxes, ha="left",
-                                   va="top", fontsize=8, family="monospace",
-                                   bbox={"fc": "w", "ec": "none", "alpha": 0.8})
+        self.info = self.strip_text(1)
 
     def compute(self, zeta, omega_n):
         K = 1.0 / omega_n**2  # static gain of (3.4,11)
@@ -145,11 +143,11 @@ class SecondOrderExplorer(Explorer):
         m = r["mode"]
         if m.oscillatory and r["zeta"] < 1:
             over = np.exp(-np.pi * r["zeta"] / np.sqrt(1 - r["zeta"] ** 2))
-            text = (f"λ = {m.n:.3g} ± {m.omega:.3g}i\nT = {m.period:.3g} s, "
-                    f"t_half = {m.time_to_half_or_double:.3g} s\novershoot {100 * over:.1f} %")
+            text = (f"λ = {m.n:.3g} ± {m.omega:.3g}i   T = {m.period:.3g} s   "
+                    f"t_half = {m.time_to_half_or_double:.3g} s   overshoot {100 * over:.1f} %")
         else:
             kind = "two real roots" if r["zeta"] > 1 else "double root (critical)"
-            text = "λ = " + ", ".join(f"{z.real:.3g}" for z in np.sort(p.real)) + f"\n{kind}"
+            text = "λ = " + ", ".join(f"{z.real:.3g}" for z in np.sort(p.real)) + f"   {kind}"
         self.info.set_text(text)
 
 

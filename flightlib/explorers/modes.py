@@ -18,7 +18,9 @@ COLOURS = {
 }
 _T_END = 300.0                 # response window [s]: three phugoid periods
 _W0 = 2.0                      # initial vertical-velocity disturbance [m/s] (alpha ~ 0.5 deg)
-_THETA_LIMIT = 20.0            # display limit [deg] (McLean 3.1: 15 deg is already large)
+_THETA_LIMIT = 20.0            # [deg] where a growing response stops being drawn: far beyond
+                               # the small angles of the linear model (McLean 3.1: 15 deg is
+                               # already large), so its time to get there is what is shown
 _SPANS = (0.5, 1.0, 2.0, 5.0, 10.0, _THETA_LIMIT)   # discrete y ranges [deg]: few full redraws
 
 
@@ -29,9 +31,11 @@ class ModesExplorer(Explorer):
     coloured and labelled by its name from `flightlib.modes.classify_longitudinal_modes`; the
     grey crosses are the unmodified 747. The right panel is the pitch-attitude response to an
     initial vertical-velocity disturbance w(0) = 2 m/s, from
-    `flightlib.modes.free_response`. Lowering M_u past M_u* = Z_u M_w/Z_w gives the tuck
-    mode; raising M_w (moving the c.g. aft) makes the short period aperiodic and then
-    divergent; Z_w mainly sets the short-period damping.
+    `flightlib.modes.free_response`; a response that grows past +-20 deg is drawn up to that
+    point, marked there and the time it took is printed (a divergence shown as a divergence,
+    not clipped into flat tops), and the roots' figures are listed below it. Lowering M_u
+    past M_u* = Z_u M_w/Z_w gives the tuck mode; raising M_w (moving the c.g. aft) makes the
+    short period aperiodic and then divergent; Z_w mainly sets the short-period damping.
     """
 
     controls = (
@@ -39,15 +43,18 @@ class ModesExplorer(Explorer):
         Control("M_u", "M_u [1/(m s)]", 3.548e-4, -3.0e-3, 1.0e-3, 5e-5),
         Control("Z_w", "Z_w [1/s]", -0.3149, -1.0, -0.05, 0.005),
     )
-    figsize = (10.0, 5.6)
+    figsize = (11.0, 6.6)
 
     def setup(self, fig):
         self.base = aircraft.b747_longitudinal()
-        fig.suptitle(" ", fontsize=10)  # reserves the room Explorer.sweep writes its title in
-        grid = fig.add_gridspec(2, 2, width_ratios=[1.0, 1.3])
+        fig.suptitle(" ")  # reserves the room Explorer.sweep writes its title in
+        grid = fig.add_gridspec(2, 2, width_ratios=[1.0, 1.25])
         self.ax_full = fig.add_subplot(grid[0, 0])
         self.ax_zoom = fig.add_subplot(grid[1, 0])
-        self.ax_th = fig.add_subplot(grid[:, 1])
+        right = grid[:, 1].subgridspec(2, 1, height_ratios=[2.6, 1.0])
+        self.ax_th = fig.add_subplot(right[0])
+        self.ax_info = fig.add_subplot(right[1])
+        self.ax_info.set_axis_off()
         ref = np.linalg.eigvals(modes.longitudinal_matrix(self.base))
         limits = {self.ax_full: ((-1.6, 0.8), (-1.8, 1.8)),
                   self.ax_zoom: ((-0.12, 0.12), (-0.15, 0.15))}
@@ -58,23 +65,30 @@ class ModesExplorer(Explorer):
             ax.axvline(0, color="0.6", lw=0.8, zorder=0)
             ax.plot(ref.real, ref.imag, "x", color="0.7", ms=7, mew=1.5)
             self.markers[ax] = [ax.plot([], [], "x", ms=9, mew=2.2)[0] for _ in range(4)]
-            self.names[ax] = [ax.text(0, 0, "", fontsize=8, clip_on=True) for _ in range(4)]
+            self.names[ax] = [ax.text(0, 0, "", fontsize=11, clip_on=True) for _ in range(4)]
             ax.set_xlim(*xl)
             ax.set_ylim(*yl)
             label(ax, "Re λ [1/s]", "Im λ [rad/s]", grid=False)
             ax.locator_params(nbins=4)
-        self.ax_full.set_title("s-plane (grey: 747 cruise)", fontsize=10)
-        self.ax_zoom.set_title("zoom on the slow roots", fontsize=10)
+        self.ax_full.set_title("s-plane (grey: 747 cruise)")
+        self.ax_zoom.set_title("zoom on the slow roots")
         self.t = np.linspace(0.0, _T_END, 601)
-        (self.line_th,) = self.ax_th.plot(self.t, 0 * self.t, "C1", lw=1.5)
+        (self.line_th,) = self.ax_th.plot(self.t, 0 * self.t, "C1", lw=2.0)
+        (self.escape,) = self.ax_th.plot([], [], "o", color="C3", ms=9, clip_on=False)
         label(self.ax_th, "t [s]", "pitch attitude θ [deg]", grid=False)
         self.ax_th.set_xlim(0, _T_END)
-        self.ax_th.set_title(f"response to w(0) = 2 m/s (shown within ±{_THETA_LIMIT:.0f}°)",
-                             fontsize=10)
+        self.ax_th.set_title("pitch response to w(0) = 2 m/s")
         self.ax_th.locator_params(nbins=5)
-        self.info = self.ax_th.text(0.99, 0.02, "", transform=self.ax_th.transAxes, ha="right",
-                                    va="bottom", fontsize=8, family="monospace", zorder=5,
-                                    bbox={"fc": "white", "ec": "0.8", "alpha": 0.85})
+        # the verdict on growth, between the response and the list of roots (never on a curve)
+        self.growth = self.ax_info.text(0.0, 1.0, "", transform=self.ax_info.transAxes,
+                                        va="top", fontsize=12, color="C3")
+        self.info = self.ax_info.text(0.0, 0.68, "", transform=self.ax_info.transAxes,
+                                      va="top", fontsize=11, family="monospace")
+        # the layout sizes the panels, not their changing texts (a root's name can sit far
+        # outside its axes, clipped)
+        for text in (self.growth, self.info, self.escape, *self.names[self.ax_full],
+                     *self.names[self.ax_zoom]):
+            text.set_in_layout(False)
 
     def compute(self, M_w, M_u, Z_w):
         d = self.base.replace(M_w=M_w, M_u=M_u, Z_w=Z_w)
@@ -92,6 +106,7 @@ class ModesExplorer(Explorer):
                 text = self.names[ax][k]
                 shown = lam.imag >= 0 and (ax is self.ax_zoom) == (abs(lam) < 0.12)
                 text.set_text(name if shown else "")
+                text.set_ha("right" if lam.real > 0 else "left")  # stays inside the axes
                 text.set_position((lam.real, lam.imag + (0.08 if ax is self.ax_full else 0.006)))
         lines = []
         for m in r["modes"]:
@@ -102,10 +117,25 @@ class ModesExplorer(Explorer):
             else:
                 lines.append(f"{m.name}: {lam.real:+.4f}")
         self.info.set_text("\n".join(lines))
-        y = r["theta"]
-        peak = float(np.max(np.abs(y)))
-        span = next((v for v in _SPANS if v >= peak), _THETA_LIMIT)
-        self.line_th.set_ydata(np.clip(y, -1.05 * _THETA_LIMIT, 1.05 * _THETA_LIMIT))
+        y = r["theta"].copy()
+        beyond = np.flatnonzero(np.abs(y) > _THETA_LIMIT)
+        if beyond.size:
+            # drawn up to where it leaves +-20 deg, that point marked: a divergence, not the
+            # flat-topped square wave that clipping would draw
+            k = int(beyond[0])
+            y[k + 1:] = np.nan
+            self.escape.set_data([self.t[k]], [np.clip(y[k], -_THETA_LIMIT, _THETA_LIMIT)])
+            self.growth.set_text(f"grows without bound: |θ| passes {_THETA_LIMIT:.0f}° at "
+                                 f"t = {self.t[k]:.0f} s")
+            span = _THETA_LIMIT
+        else:
+            self.escape.set_data([], [])
+            grows = any(lam.real > 0 for m in r["modes"] for lam in m.eigenvalues)
+            self.growth.set_text("a root in the right half plane: grows after 300 s"
+                                 if grows else "")
+            peak = float(np.max(np.abs(y)))
+            span = next((v for v in _SPANS if v >= peak), _THETA_LIMIT)
+        self.line_th.set_ydata(y)
         if self.ax_th.get_ylim() != (-1.1 * span, 1.1 * span):
             self.ax_th.set_ylim(-1.1 * span, 1.1 * span)
 
@@ -113,4 +143,5 @@ class ModesExplorer(Explorer):
         # everything that moves at an update; axes, labels and titles stay in the cached
         # background (the response's y range changes only between the few levels of _SPANS)
         return [*self.markers[self.ax_full], *self.markers[self.ax_zoom],
-                *self.names[self.ax_full], *self.names[self.ax_zoom], self.info, self.line_th]
+                *self.names[self.ax_full], *self.names[self.ax_zoom], self.info, self.line_th,
+                self.escape, self.growth]

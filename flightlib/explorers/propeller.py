@@ -30,20 +30,23 @@ class PropellerGustExplorer(Explorer):
     disk.
     """
 
+    # The continuous controls first: the first slider is the one a reader drags (five
+    # blade counts make a poor drag), and the one the chapter's static sweep scrubs.
     controls = (
-        Control("blades", "blades B", 3, 2, 6, 1, kind="int"),
-        Control("J", "advance ratio J = U/nD", 0.785, 0.3, 1.5, 0.005),
         Control("wavelength", "gust wavelength Λ/R", 4.0, 0.5, 50.0, kind="log"),
         Control("psi", "wave direction from flight path ψ [deg]", 60.0, 0.0, 90.0, 1.0),
+        Control("J", "advance ratio J = U/nD", 0.785, 0.3, 1.5, 0.005),
+        Control("blades", "blades B", 3, 2, 6, 1, kind="int"),
     )
-    figsize = (9.5, 3.8)
+    figsize = (11.0, 4.8)
 
     def setup(self, fig):
         # fixed axes boxes instead of the constrained layout, which would be solved again at
         # every full redraw (what each frame of the static sweep pays)
         fig.set_layout_engine("none")
-        self.ax_f = fig.add_axes((0.075, 0.13, 0.36, 0.73))    # room above for the sweep title
-        self.ax_t = fig.add_axes((0.53, 0.13, 0.45, 0.73))
+        # room above for the sweep title, below for the readout line
+        self.ax_f = fig.add_axes((0.075, 0.25, 0.36, 0.63))
+        self.ax_t = fig.add_axes((0.53, 0.25, 0.45, 0.63))
         self.ax_f.set_yscale("log")
         self.ax_f.yaxis.set_minor_locator(NullLocator())
         self.ax_f.set_ylim(1e-7, 1e-1)
@@ -53,7 +56,7 @@ class PropellerGustExplorer(Explorer):
         self.stems = self.ax_f.vlines([], 1e-9, 1e-9, color="C0", lw=2)
         (self.heads,) = self.ax_f.plot([], [], "o", color="C0", ms=4)
         self.point = self.ax_f.axhline(1e-9, color="C3", ls="--", lw=1, label="point approx.")
-        self.ax_f.legend(loc="upper right", fontsize=8)
+        self.ax_f.legend(loc="upper right", fontsize=10)
         self.t = np.linspace(0.0, 2 * np.pi * _REVS, 361)
         self.t_sim = self.t[::12]
         (self.series,) = self.ax_t.plot(self.t / (2 * np.pi), 0 * self.t, color="C0", lw=1.5,
@@ -66,11 +69,10 @@ class PropellerGustExplorer(Explorer):
         self.ax_t.set_ylim(-2.2, 2.2)
         label(self.ax_t, "time Ω t / 2π [revolutions]", "Z / |Z_w| of the point approx. [-]",
               "normal force history")
-        self.ax_t.legend(loc="upper right", fontsize=8)
-        self.info = self.ax_t.text(0.02, 0.03, "", transform=self.ax_t.transAxes, fontsize=8,
-                                   family="monospace", va="bottom")
+        self.ax_t.legend(loc="upper right", fontsize=10)
+        self.info = self.strip_text(1)
 
-    def compute(self, blades, J, wavelength, psi):
+    def compute(self, wavelength, psi, J, blades):
         prop = pr.generic_three_blade(blades=int(blades), advance_ratio=float(J) / math.pi)
         lam_w = float(wavelength)
         if not lam_w > 0:
@@ -101,5 +103,5 @@ class PropellerGustExplorer(Explorer):
         self.sim.set_ydata(r["sim"] / r["point"])
         big = amp.max() if amp.size else 0.0
         strong = int(np.sum(amp > 1e-3 * big)) if amp.size else 0
-        self.info.set_text(f"f_eff = {r['f_eff']:.3f}, blade freq. = {r['B']}\n"
+        self.info.set_text(f"f_eff = {r['f_eff']:.3f}, blade freq. = {r['B']}, "
                            f"k_a = {r['k_a']:.3f} cycles/R, lines > 1e-3 max: {strong}")

@@ -59,7 +59,7 @@ class CrossingExplorer(Explorer):
         Control("bandwidth", "bandwidth Ω [rad/s]", 1.0, 0.2, 5.0, kind="log"),
         Control("seed", "seed", 1, 0, 20, 1, kind="int"),
     )
-    figsize = (10.0, 5.6)
+    figsize = (11.0, 6.8)
 
     def setup(self, fig):
         self.ax_x, self.ax_r = fig.subplots(2, 1, height_ratios=[1.2, 1])
@@ -69,7 +69,7 @@ class CrossingExplorer(Explorer):
                                      label="up-crossings")
         # No axes title: the static sweep puts its own title at the top of the figure.
         label(self.ax_x, "Ω t [-]  (time in units of 1/bandwidth)", "v / σ [-]")
-        self.ax_x.legend(loc="lower right", fontsize=8, ncol=3)
+        self.ax_x.legend(loc="lower center", bbox_to_anchor=(0.5, 1.0), ncol=3, frameon=False)
         self.ax_x.set_xlim(0.0, _SPAN)
         self.ax_x.set_ylim(-4.0, 4.0)
         self.ax_x.set_yticks([-3.0, 0.0, 3.0])
@@ -88,9 +88,8 @@ class CrossingExplorer(Explorer):
         # mostly tick labels).
         self.ax_r.yaxis.set_major_locator(LogLocator(base=10.0, numticks=5))
         self.ax_r.yaxis.set_minor_locator(NullLocator())
-        self.ax_r.legend(loc="lower left", fontsize=8)
-        self.info = self.ax_r.text(0.98, 0.95, "", transform=self.ax_r.transAxes, ha="right",
-                                   va="top", fontsize=9, family="monospace")
+        self.ax_r.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0.0)
+        self.info = self.strip_text(2)
         self._levels = levels
 
     def compute(self, shape, level, bandwidth, seed):
@@ -129,11 +128,11 @@ class CrossingExplorer(Explorer):
         self.here.set_data([r["level"]] if r["n_here"] else [],
                            [rate_here / r["nu0"]] if r["n_here"] else [])
         se = math.sqrt(max(r["n_here"], 1)) / r["total"]  # Poisson-like standard error
-        text = (f"predicted {r['pred_here']:.4g} /s\n"
-                f"counted   {rate_here:.4g} ± {se:.2g} /s  ({r['n_here']} events)\n"
+        text = (f"at the chosen level: predicted {r['pred_here']:.4g} /s, counted "
+                f"{rate_here:.4g} ± {se:.2g} /s ({r['n_here']} events)\n"
                 f"sample rms {r['rms']:.3f}")
         if r["note"]:
-            text += "\n" + r["note"]
+            text += "; " + r["note"]
         self.info.set_text(text)
 
     def animated_artists(self):

@@ -35,7 +35,7 @@ class PoleZeroExplorer(Explorer):
         Control("z", "zero [1/s]", -3.0, -4.0, 2.0, 0.05),
         Control("response", "input", "impulse", kind="choice", options=("impulse", "step")),
     )
-    figsize = (10.0, 4.2)
+    figsize = (11.0, 5.0)
 
     def setup(self, fig):
         self.ax_s, self.ax_t = fig.subplots(1, 2, width_ratios=[1, 1.7])
@@ -50,9 +50,7 @@ class PoleZeroExplorer(Explorer):
                       for _ in range(_MAX_TERMS)]
         label(self.ax_t, "t [s]", "x(t) / max |x|", "inverse transform and its partial fractions")
         self.ax_t.set_ylim(-1.08, 1.08)
-        self.info = self.ax_t.text(0.02, 0.97, "", transform=self.ax_t.transAxes, va="top",
-                                   fontsize=9, family="monospace", zorder=5,
-                                   bbox={"fc": "white", "ec": "0.8", "alpha": 0.85})
+        self.info = self.strip_text(2)
 
     def compute(self, sigma, omega, p, z, response):
         num = np.array([1.0, -z])
@@ -65,11 +63,19 @@ class PoleZeroExplorer(Explorer):
         # Everything is drawn divided by the largest |value| of the response and its terms, so
         # the axes never change and every update is a blitted redraw; the scale is printed.
         scale = float(np.max(np.abs(np.concatenate([total] + [x for _, x in terms]))))
-        try:
-            verdict = f"final value theorem: x(inf) = {transforms.final_value(num, den):.4g}"
-        except ValueError as exc:
-            why = "double pole at 0" if "fold pole" in str(exc) else "a pole on the axis or in RHP"
-            verdict = f"final value theorem does not apply ({why})"
+        # the theorem needs at most a simple pole at s = 0 once common factors of s cancel:
+        # counted from the coefficients (trailing zeros), as final_value counts them
+        def trailing_zeros(c):
+            return len(c) - len(np.trim_zeros(c, "b"))
+
+        at_origin = trailing_zeros(den) - min(trailing_zeros(num), trailing_zeros(den))
+        if at_origin > 1:
+            verdict = "final value theorem does not apply (double pole at 0)"
+        else:
+            try:
+                verdict = f"final value theorem: x(inf) = {transforms.final_value(num, den):.4g}"
+            except ValueError:
+                verdict = "final value theorem does not apply (a pole on the axis or in RHP)"
         poles = np.concatenate([[p, sigma + 1j * omega, sigma - 1j * omega],
                                 [0.0] if response == "step" else []])
         return {"poles": poles, "zero": z, "terms": terms, "total": total, "verdict": verdict,
@@ -93,6 +99,8 @@ class PoleZeroExplorer(Explorer):
             line.set_visible(True)
             line.set_ydata(values / r["scale"])
             line.set_label(name)
-        self.legend = self.ax_t.legend(loc="best", fontsize=8)
+        # outside the axes, right of the curves: a legend box never covers one
+        self.legend = self.ax_t.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                                       borderaxespad=0.0, fontsize=11)
         self.info.set_text(f"max |x| = {r['scale']:.3g}   x(0+) = {r['x0']:.3g}\n"
                            f"{r['verdict']}")

@@ -22,17 +22,26 @@ from ..wind_models import (
 )
 from . import Control, Explorer
 
-__all__ = ["WindModelExplorer", "synthesis_errors", "system_function_grid"]
+__all__ = ["WindModelExplorer", "altitude_index", "synthesis_errors", "system_function_grid"]
 
 ALTITUDES = np.linspace(0.0, 20.0, 201)      # km, the chapter's grid
 OMEGAS = np.geomspace(0.01, 10.0, 31)        # rad/km
 SAMPLE_SIZES = (100, 200, 400, 600)
 
 
-@lru_cache(maxsize=4)
-def system_function_grid(n_omega: int = OMEGAS.size) -> np.ndarray:
+@lru_cache(maxsize=1)
+def system_function_grid() -> np.ndarray:
     """System function H(j omega, h) of the truth filter, shape (len(OMEGAS), len(ALTITUDES))."""
     return system_function(truth_filter(), OMEGAS, ALTITUDES)
+
+
+def altitude_index(altitude: float) -> int:
+    """Index of the point of ALTITUDES nearest to ``altitude`` [km] (clipped to the grid)."""
+    from .._validation import as_scalar
+
+    altitude = as_scalar(altitude, "altitude")
+    step = ALTITUDES[1] - ALTITUDES[0]
+    return int(np.clip(np.rint((altitude - ALTITUDES[0]) / step), 0, ALTITUDES.size - 1))
 
 
 @lru_cache(maxsize=4)
@@ -66,7 +75,7 @@ class WindModelExplorer(Explorer):
         Control("altitude", "altitude h [km]", 8.0, 1.0, 19.0, 0.5),
         Control("omega", "ω [rad/km]", 0.1, 0.01, 10.0, kind="log"),
     )
-    figsize = (11.0, 3.9)
+    figsize = (11.0, 4.8)
 
     def __init__(self):
         self.filter = truth_filter()
@@ -75,14 +84,16 @@ class WindModelExplorer(Explorer):
         super().__init__()
 
     def setup(self, fig):
+        start = altitude_index(self.controls[0].value)   # the curves before the first update
         ax1, ax2, ax3 = fig.subplots(1, 3)
         self.axes = (ax1, ax2, ax3)
-        (self.l_sys_w,) = ax1.loglog(OMEGAS, np.abs(self.H[:, 80]), "C0", label="system |H|")
-        (self.l_frz_w,) = ax1.loglog(OMEGAS, np.abs(self.H[:, 80]), "C1--",
+        (self.l_sys_w,) = ax1.loglog(OMEGAS, np.abs(self.H[:, start]), "C0",
+                                     label="system |H|")
+        (self.l_frz_w,) = ax1.loglog(OMEGAS, np.abs(self.H[:, start]), "C1--",
                                      label="frozen |H_f|")
         self.v_w = ax1.axvline(0.1, color="0.4", lw=0.8)
         ax1.set_ylim(1e-1, 3e2)
-        ax1.legend(loc="lower left", fontsize=8)
+        ax1.legend(loc="lower left", fontsize=10)
         plotting.label(ax1, "ω [rad/km]", "|H| [(m/s) km$^{1/2}$]", "at the chosen altitude")
         (self.l_sys_h,) = ax2.semilogy(ALTITUDES, np.ones_like(ALTITUDES), "C0",
                                        label="system |H|")
@@ -97,27 +108,22 @@ class WindModelExplorer(Explorer):
         ax3.loglog(sizes, 100 * self.errors["median"], "C2o-", label="median over 2-18 km")
         ref = 100 * self.errors["median"][0] * np.sqrt(sizes[0] / sizes)
         ax3.loglog(sizes, ref, "0.6", ls=":", label=r"$\propto n^{-1/2}$")
-        (self.l_err,) = ax3.loglog(sizes, 100 * self.errors["error"][:, 80], "C3s--",
+        (self.l_err,) = ax3.loglog(sizes, 100 * self.errors["error"][:, start], "C3s--",
                                    label="at the chosen altitude")
         ax3.set_ylim(0.05, 100)
-        ax3.legend(loc="lower left", fontsize=8)
+        ax3.legend(loc="lower left", fontsize=10)
         plotting.label(ax3, "soundings n", "variance error [%]", "synthesized model")
         for ax in self.axes:          # minor ticks on log axes cost most of a redraw
             ax.minorticks_off()
         ax3.set_xticks(sizes, [str(n) for n in sizes])
-        box = {"boxstyle": "round", "fc": "white", "ec": "0.7", "alpha": 0.9}
-        self.t_h = ax1.text(0.97, 0.95, "", transform=ax1.transAxes, ha="right", va="top",
-                            fontsize=9, bbox=box)
-        self.t_w = ax2.text(0.97, 0.95, "", transform=ax2.transAxes, ha="right", va="top",
-                            fontsize=9, bbox=box)
+        self.t_h = self.strip_text(1)
 
     def animated_artists(self):
         return [self.l_sys_w, self.l_frz_w, self.v_w, self.l_sys_h, self.l_frz_h, self.v_h,
-                self.l_err, self.t_h, self.t_w]
+                self.l_err, self.t_h]
 
     def compute(self, altitude, omega):
-        i = int(np.clip(np.rint(altitude / (ALTITUDES[1] - ALTITUDES[0])), 0,
-                        ALTITUDES.size - 1))
+        i = altitude_index(altitude)
         x = np.log(omega)
         k = int(np.clip(np.searchsorted(np.log(OMEGAS), x) - 1, 0, OMEGAS.size - 2))
         u = (x - np.log(OMEGAS[k])) / (np.log(OMEGAS[k + 1]) - np.log(OMEGAS[k]))
@@ -137,5 +143,5 @@ class WindModelExplorer(Explorer):
         self.l_frz_h.set_ydata(r["frz_h"])
         self.v_h.set_xdata([r["h"], r["h"]])
         self.l_err.set_ydata(r["err"])
-        self.t_h.set_text(f"h = {r['h']:.1f} km")
-        self.t_w.set_text(f"ω = {r['omega']:.3g} rad/km")
+        self.t_h.set_text(f"left: at h = {r['h']:.1f} km (grey line in the middle panel)   "
+                          f"middle: at ω = {r['omega']:.3g} rad/km (grey line on the left)")
