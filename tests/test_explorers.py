@@ -130,14 +130,14 @@ def test_live_figure_coalesces_a_burst_of_changes(explorer):
         assert live.frames == frames, "a change was drawn synchronously"
         await asyncio.sleep(0)          # the one scheduled redraw runs
         await asyncio.sleep(0.01)
-        draft = live.frames
-        shown_draft = live.shown
+        draft, shown_draft, draft_format = live.frames, live.shown, live.image.format
         await asyncio.sleep(live.settle_s + 0.2)
-        return frames, draft, shown_draft
+        return frames, draft, shown_draft, draft_format
 
-    frames, draft, shown_draft = asyncio.run(drag())
+    frames, draft, shown_draft, draft_format = asyncio.run(drag())
     assert draft == frames + 1, f"{draft - frames} frames for a burst of {len(burst)} changes"
     assert live.frames == draft + 1, "no full frame once the slider rested"
+    assert (draft_format, live.image.format) == ("jpeg", "png")
     expected = live.caption({control.name: slider.value})
     assert shown_draft == live.shown == expected
 

@@ -309,8 +309,19 @@ class Explorer:
                 (a.axes or self.figure).draw_artist(a)
 
     def png(self, full: bool = False) -> bytes:
-        """The figure as PNG bytes (what the live widget shows), after a `render`, or after a
-        full ``canvas.draw()`` if ``full`` (the pixels of a static `sweep` frame)."""
+        """The figure as PNG bytes (what the live widget shows at rest), after a `render`, or
+        after a full ``canvas.draw()`` if ``full`` (the pixels of a static `sweep` frame)."""
+        return self._encode("png", full)
+
+    def jpeg(self) -> bytes:
+        """The figure as JPEG bytes after a `render`: the live widget's draft during a drag.
+
+        Encoding a JPEG (quality 90, no chroma subsampling, so thin coloured lines stay
+        sharp) costs a third of a PNG's CPU time; the frame shown at rest is a PNG.
+        """
+        return self._encode("jpeg", False)
+
+    def _encode(self, fmt: str, full) -> bytes:
         import io
 
         from PIL import Image
@@ -320,8 +331,11 @@ class Explorer:
         else:
             self.render()
         buf = io.BytesIO()
-        rgb = np.asarray(self.figure.canvas.buffer_rgba())[..., :3]  # opaque: drop alpha
-        Image.fromarray(rgb).save(buf, format="png", compress_level=1)
+        rgb = Image.fromarray(np.asarray(self.figure.canvas.buffer_rgba())[..., :3])
+        if fmt == "png":
+            rgb.save(buf, format="png", compress_level=1)
+        else:
+            rgb.save(buf, format="jpeg", quality=90, subsampling=0)
         return buf.getvalue()
 
     def timed_update(self, **values) -> float:
@@ -438,7 +452,8 @@ class LiveFigure:
     flight, so while a redraw runs only the newest value waits.)
 
     A redraw during a drag is a draft: ``explorer.drafting`` is True (an explorer may then
-    compute on a coarser grid) and the figure is blitted (`Explorer.render`). When no change
+    compute on a coarser grid), the figure is blitted (`Explorer.render`) and sent as a JPEG
+    (`Explorer.jpeg`: a third of a PNG's encoding time). When no change
     has come for `settle_s` seconds, the same values are drawn again in full, with a full
     ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at those values.
     Outside an event loop (a plain script, the tests) every change is drawn in full at once.
@@ -529,14 +544,15 @@ class LiveFigure:
         explorer.drafting = draft
         try:
             explorer.update(**values)
-            png = explorer.png(full=not draft)
+            image = explorer.jpeg() if draft else explorer.png(full=True)
         finally:
             explorer.drafting = False
         from urllib.parse import quote
 
         self.shown = self.caption(values)
         with self.image.hold_sync():  # one message: the pixels and what they show
-            self.image.value = png
+            self.image.format = "jpeg" if draft else "png"
+            self.image.value = image
             self.image._dom_classes = ("flightlib-live-figure",
                                        "flightlib-shows:" + quote(self.shown, safe=""))
         self._draft_shown = draft
