@@ -448,13 +448,14 @@ class LiveFigure:
     in order, however late; this one only records the newest values and, if no redraw is
     pending, schedules one on the kernel's event loop (``call_soon``). Values that arrive
     before that redraw runs replace each other, so the redraw draws the newest and the
-    stale ones are never drawn. (The browser side keeps at most one update of a slider in
-    flight, so while a redraw runs only the newest value waits.)
+    stale ones are never drawn. (The browser side, ipywidgets' ``WidgetModel``, keeps at
+    most one update of a slider in flight until the kernel reports idle, and sends the
+    newest value then; so while a redraw runs, at most the newest value waits.)
 
     A redraw during a drag is a draft: ``explorer.drafting`` is True (an explorer may then
     compute on a coarser grid), the figure is blitted (`Explorer.render`) and sent as a JPEG
-    (`Explorer.jpeg`: a third of a PNG's encoding time). When no change
-    has come for `settle_s` seconds, the same values are drawn again in full, with a full
+    (`Explorer.jpeg`: a third of a PNG's encoding time). When no change has come for
+    `settle_s` seconds, the same values are drawn again in full, with a full
     ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at those values.
     Outside an event loop (a plain script, the tests) every change is drawn in full at once.
 
@@ -474,11 +475,11 @@ class LiveFigure:
     shown : str
         The control values of the current image, ``caption(values)``.
     frames : int
-        PNG frames sent so far (drafts and full frames).
+        Frames sent so far (JPEG drafts and PNG full frames).
     changes : int
         Slider changes received so far.
     cpu_s : list of float
-        CPU seconds of each frame (compute, draw and PNG encoding).
+        CPU seconds of each frame (compute, draw and encoding).
     """
 
     #: Seconds without a change after which a draft is redrawn in full.

@@ -55,7 +55,7 @@ class CrossingExplorer(Explorer):
     controls = (
         Control("shape", "spectrum", "Gaussian spectrum", kind="choice",
                 options=("Gaussian spectrum", "narrow band (zeta 0.05)", "Dryden w, cut")),
-        Control("level", "level v/σ [-]", 1.5, 0.0, 3.5, 0.1),
+        Control("level", "level v/σ [-]", 1.5, 0.0, 3.5, 0.05),
         Control("bandwidth", "bandwidth Ω [rad/s]", 1.0, 0.2, 5.0, kind="log"),
         Control("seed", "seed", 1, 0, 20, 1, kind="int"),
     )

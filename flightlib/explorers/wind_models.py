@@ -72,7 +72,7 @@ class WindModelExplorer(Explorer):
     at that altitude against the number of soundings."""
 
     controls = (
-        Control("altitude", "altitude h [km]", 8.0, 1.0, 19.0, 0.5),
+        Control("altitude", "altitude h [km]", 8.0, 1.0, 19.0, 0.1),   # the grid step
         Control("omega", "ω [rad/km]", 0.1, 0.01, 10.0, kind="log"),
     )
     figsize = (11.0, 4.8)
