@@ -263,6 +263,24 @@ def _kernel_cpu(base: str, token: str, runtime: Path) -> list[float]:
         client.stop_channels()
 
 
+def _run_all(page, attempts: int = 4) -> None:
+    """Run > Run All Cells, until the first code cell starts (a click made while the kernel
+    or the notebook is still starting can be lost)."""
+    for _ in range(attempts):
+        page.wait_for_timeout(1000)
+        page.locator(".jp-Notebook").first.click(position={"x": 5, "y": 5})
+        page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
+        page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+        try:
+            page.wait_for_function("""() => [...document.querySelectorAll(
+                '.jp-CodeCell .jp-InputPrompt')].some(e => /\\[(\\*|\\d+)\\]/.test(
+                e.textContent))""", timeout=20_000, polling=250)
+            return
+        except Exception:  # playwright's TimeoutError: try the menu again
+            page.keyboard.press("Escape")
+    raise RuntimeError("Run All Cells did not start the notebook")
+
+
 def run_session(chapters=None, log=print) -> list[dict]:
     """Drive one JupyterLab session over ``chapters`` (default: every chapter with an
     explorer) and return one record per explorer (``analyse`` plus its names)."""
@@ -282,9 +300,7 @@ def run_session(chapters=None, log=print) -> list[dict]:
             rel = path.relative_to(ROOT).as_posix()
             page.goto(f"{base}/lab/tree/{rel}?reset&token={token}", wait_until="load")
             page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
-            page.locator(".jp-Notebook").first.click(position={"x": 5, "y": 5})
-            page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
-            page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
+            _run_all(page)
             page.wait_for_function("""() => {
                 const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
                   .map(e => e.textContent);
