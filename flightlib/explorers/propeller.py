@@ -103,5 +103,10 @@ class PropellerGustExplorer(Explorer):
         self.sim.set_ydata(r["sim"] / r["point"])
         big = amp.max() if amp.size else 0.0
         strong = int(np.sum(amp > 1e-3 * big)) if amp.size else 0
+        if self.drafting:
+            # a draft during a drag leaves the readout out (its text costs a third of the
+            # redraw); the frame drawn once the slider rests has it
+            self.info.set_text("")
+            return
         self.info.set_text(f"f_eff = {r['f_eff']:.3f}, blade freq. = {r['B']}, "
                            f"k_a = {r['k_a']:.3f} cycles/R, lines > 1e-3 max: {strong}")
