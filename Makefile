@@ -8,7 +8,7 @@ STAMP := $(VENV)/.installed
 BUILD := build
 CHAPTERS := $(sort $(wildcard chapters/*.md))
 
-.PHONY: help venv book test preflight unit nbval browser lab bench lint canonical clean
+.PHONY: help venv book test preflight unit nbval browser lab lab-drag bench lint canonical clean
 
 help:
 	@echo "make book   execute every chapter and build the HTML book ($(BUILD)/_build/html/index.html)"
@@ -64,7 +64,7 @@ preflight:
 # No test here starts a kernel, so two pytest-xdist workers may share them out (a module stays
 # on one worker, so module fixtures such as the Jupyter server and the wheel are made once).
 unit: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book and not pdf" -n 2 --dist loadfile
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book and not pdf and not lab" -n 2 --dist loadfile
 
 # only the test modules that have such tests are collected (collecting all takes seconds)
 BOOK_TESTS = $(shell grep -l -E "mark\.(book|browser)\b" tests/test_*.py)
@@ -75,6 +75,13 @@ browser: $(STAMP)
 # and every output compared (sanitized by book/nbval-sanitize.cfg; see book/tooling.py).
 nbval: $(STAMP)
 	$(BIN)/python -m book.tooling compare $(CHAPTERS)
+
+# The explorers dragged in a real JupyterLab (tests/test_lab_drag.py, through
+# benchmarks/bench_drag.py): every explorer shows frames during a drag and settles on the released
+# value. It runs each chapter a third time (in Lab's kernels), so it is a stage of its own,
+# run by CI after make test; `make bench` prints its speed figures.
+lab-drag: $(STAMP)
+	$(BIN)/python -m pytest tests/test_lab_drag.py -m lab -p no:cacheprovider
 
 lab: $(STAMP)
 	$(BIN)/python -m book.tooling lab-settings $(VENV)
