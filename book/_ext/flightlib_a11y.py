@@ -29,6 +29,12 @@ def _add_static(app):
 
 
 def setup(app):
+    # myst-nb registers its hide-input wrapper for the "html" translator only; the single-page
+    # build that `make pdf` prints has its own handler table, so the same visitors go there too.
+    from myst_nb.sphinx_ import HideCodeCellNode, depart_HideCellInput, visit_HideCellInput
+
+    app.add_node(HideCodeCellNode, override=True,
+                 singlehtml=(visit_HideCellInput, depart_HideCellInput))
     app.connect("builder-inited", _add_static)
     app.connect("html-page-context", _listitem_citations)
     app.add_css_file("flightlib-print.css")
