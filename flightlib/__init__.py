@@ -4,18 +4,20 @@ One module per concept of the sources (the architecture is in the repository's
 ``CONTRIBUTING.md``):
 
 ``transforms``        Fourier series, integral and transform; Laplace transform (Etkin 2.3-2.5)
-``random_processes``  averages, correlation, spectra, densities, sample paths (Etkin 2.6),
-                      with ``level_crossings`` (Rice's rate, peaks, failure probability) and
-                      ``turbulence`` (Dryden and von Karman gust spectra, shaping filters)
+``random_processes``  averages, correlation, spectra, densities, sample paths (Etkin 2.6)
+``level_crossings``   extremes: Rice's crossing rate, peaks, failure probability (Etkin 2.6)
+``turbulence``        Dryden and von Karman gust spectra, shaping filters, the isotropic
+                      energy spectrum (an extension beyond Etkin ch. 2)
 ``linear_systems``    state, transfer matrix, eigenvectors, modes, random input (Etkin ch. 3),
                       with ``routh`` (stability test functions) and ``admittances``
                       (first- and second-order responses, frequency response)
 ``modes``, ``aircraft``, ``mode_sensitivity``
                       aircraft longitudinal and lateral modes, data sets, eigenvalue
                       sensitivity and root loci (McLean ch. 2-3)
-``propeller``, ``variable_systems``
+``propeller``, ``variable_systems``, ``aerodynamics``
                       propeller gust transfer functions; system functions of variable-
-                      parameter systems (Barlow 1970)
+                      parameter systems; Theodorsen's and Sears's unsteady functions
+                      (Barlow 1970)
 ``wind_models``, ``system_functions``, ``adjoint``
                       nonstationary wind shaping filters, Zadeh's system function, the
                       adjoint method for launch-vehicle loads (NASA/Hayes)

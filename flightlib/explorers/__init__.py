@@ -16,8 +16,7 @@ in ``compute`` (pure: it calls flightlib and returns data) and moves the artists
   that drive every explorer across its range.
 
 The chapter explorers live in submodules named after their chapter's library module
-(``flightlib.explorers.transforms``, ...). This package is a folder rather than the
-single ``explorers.py`` of DESIGN.md so that each stays well under 800 lines.
+(``flightlib.explorers.transforms``, ...); this package holds what they share.
 """
 
 from __future__ import annotations
