@@ -27,11 +27,8 @@ from __future__ import annotations
 import json
 import os
 import re
-import secrets
 import shutil
-import socket
 import statistics
-import subprocess
 import sys
 import tempfile
 import time
@@ -99,54 +96,24 @@ def _explorer_class(name: str):
     return next(cls for cls in all_explorers() if cls.__name__ == name)
 
 
-def _free_port() -> int:
-    with socket.socket() as sock:
-        sock.bind(("127.0.0.1", 0))
-        return sock.getsockname()[1]
-
-
 @contextmanager
 def jupyter_lab():
-    """A JupyterLab on loopback serving the repository; yields (base url, token, runtime
-    folder, where the kernels' connection files are)."""
-    port, token = _free_port(), secrets.token_hex(16)
+    """A JupyterLab on loopback serving the repository, with the settings of LAB_SETTINGS in a
+    scratch folder; yields (base url, token, runtime folder, where the kernels' connection
+    files are)."""
+    from book import tooling
+
     with tempfile.TemporaryDirectory(prefix="lab-drag-") as tmp:
         tmp = Path(tmp)
         for name, data in LAB_SETTINGS.items():
             target = tmp / "settings" / name
             target.parent.mkdir(parents=True, exist_ok=True)
             target.write_text(json.dumps(data))
-        env = {**os.environ, "JUPYTER_RUNTIME_DIR": str(tmp / "runtime"),
-               "JUPYTERLAB_SETTINGS_DIR": str(tmp / "settings"),
-               "JUPYTERLAB_WORKSPACES_DIR": str(tmp / "workspaces")}
-        env.pop("MPLBACKEND", None)
-        log_path = tmp / "lab.log"
-        with open(log_path, "wb") as log:
-            proc = subprocess.Popen(
-                [sys.executable, "-m", "jupyterlab", "--no-browser", "--ip=127.0.0.1",
-                 f"--port={port}", f"--IdentityProvider.token={token}",
-                 f"--ServerApp.root_dir={ROOT}", "--ServerApp.port_retries=0", "--allow-root"],
-                stdout=log, stderr=subprocess.STDOUT, env=env)
-            base = f"http://127.0.0.1:{port}"
-            try:
-                deadline = time.monotonic() + 90
-                while True:
-                    try:
-                        urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2)
-                        break
-                    except (urllib.error.URLError, ConnectionError):
-                        if proc.poll() is not None or time.monotonic() > deadline:
-                            out = log_path.read_text(errors="replace")[-3000:]
-                            raise RuntimeError(f"jupyter lab did not start:\n{out}") from None
-                        time.sleep(0.3)
-                yield base, token, tmp / "runtime"
-            finally:
-                proc.terminate()
-                try:
-                    proc.wait(timeout=20)
-                except subprocess.TimeoutExpired:
-                    proc.kill()
-                    proc.wait()
+        env = {"JUPYTERLAB_SETTINGS_DIR": str(tmp / "settings"),
+               "JUPYTERLAB_WORKSPACES_DIR": str(tmp / "workspaces"),
+               "MPLBACKEND": None}   # the kernels draw inline, whatever `make bench` sets
+        with tooling.local_jupyter("jupyterlab", env=env, timeout=90) as server:
+            yield server
 
 
 def _shutdown_kernels(base: str, token: str) -> None:

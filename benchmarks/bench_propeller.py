@@ -28,7 +28,7 @@ from _timing import best_of, explorer_updates
 
 from flightlib import propeller as pr
 from flightlib.explorers.propeller import PropellerGustExplorer
-from flightlib.turbulence import energy_spectrum
+from flightlib.turbulence import random_fourier_modes
 
 SIGMA, SCALE = 3.0, 15.0          # m/s, m
 TARGET = 0.02                     # relative standard error of the variance: 1 % in the rms
@@ -38,19 +38,11 @@ def _mode_sampler(prop, rng, k_max=10.0):
     """Draw isotropic Fourier modes: |k| from E(k) below k_max [cycles/R], direction uniform,
     velocity direction uniform in the plane normal to k; and the energy share kept."""
     sig, ell = SIGMA / prop.tip_speed, SCALE / prop.radius
-    kk = np.geomspace(1e-5, k_max, 4000)
-    E = energy_spectrum(2 * np.pi * kk, sig, ell)
-    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (E[1:] + E[:-1]) * np.diff(2 * np.pi * kk))])
-    kept = cdf[-1] / (1.5 * sig**2)
+    kept = random_fourier_modes(1, sig, ell, k_max, 0).energy_fraction
 
     def draw(n):
-        kmag = np.interp(rng.random(n), cdf / cdf[-1], kk)
-        khat = rng.standard_normal((n, 3))
-        khat /= np.linalg.norm(khat, axis=1, keepdims=True)
-        e = rng.standard_normal((n, 3))
-        e -= np.sum(e * khat, axis=1, keepdims=True) * khat
-        e /= np.linalg.norm(e, axis=1, keepdims=True)
-        return kmag[:, None] * khat, e
+        modes = random_fourier_modes(n, sig, ell, k_max, rng)
+        return modes.wavevector, modes.direction
 
     return draw, sig, kept
 

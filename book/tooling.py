@@ -49,6 +49,7 @@ import shutil
 import subprocess
 import sys
 import tempfile
+from contextlib import contextmanager
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -263,6 +264,65 @@ def copy_mathjax(outdir: Path) -> Path:
         if (es5 / part).exists():
             shutil.copytree(es5 / part, outdir / part, dirs_exist_ok=True)
     return outdir / "tex-mml-chtml.js"
+
+
+@contextmanager
+def local_jupyter(app: str = "jupyter_server", *, env: dict | None = None,
+                  timeout: float = 60.0):
+    """Run a Jupyter server (``app="jupyterlab"`` for JupyterLab) on loopback, serving the
+    repository with a fresh token, for as long as the ``with`` block lasts.
+
+    Yields ``(base_url, token, runtime_dir)``; the kernels' connection files are written in
+    ``runtime_dir``. ``env`` is added to the server's environment (a value of None removes that
+    variable). Raises ``RuntimeError`` with
+    the end of the server's log if it does not answer within ``timeout`` seconds; the server is
+    terminated (killed after 20 s) on the way out, whatever happened.
+    """
+    import secrets
+    import socket
+    import time
+    import urllib.error
+    import urllib.request
+
+    with socket.socket() as sock:
+        sock.bind(("127.0.0.1", 0))
+        port = sock.getsockname()[1]
+    token = secrets.token_hex(16)
+    with tempfile.TemporaryDirectory(prefix="jupyter-") as tmp:
+        runtime = Path(tmp) / "runtime"
+        log_path = Path(tmp) / "server.log"
+        full_env = {**os.environ, "JUPYTER_RUNTIME_DIR": str(runtime)}
+        for name, value in (env or {}).items():
+            if value is None:
+                full_env.pop(name, None)
+            else:
+                full_env[name] = value
+        with open(log_path, "wb") as log:
+            proc = subprocess.Popen(
+                [sys.executable, "-m", app, "--no-browser", "--ip=127.0.0.1", f"--port={port}",
+                 f"--IdentityProvider.token={token}", f"--ServerApp.root_dir={ROOT}",
+                 "--ServerApp.port_retries=0", "--allow-root"],
+                stdout=log, stderr=subprocess.STDOUT, env=full_env)
+            base = f"http://127.0.0.1:{port}"
+            try:
+                deadline = time.monotonic() + timeout
+                while True:
+                    try:
+                        urllib.request.urlopen(f"{base}/api/status?token={token}", timeout=2)
+                        break
+                    except (urllib.error.URLError, ConnectionError):
+                        if proc.poll() is not None or time.monotonic() > deadline:
+                            out = log_path.read_text(errors="replace")[-3000:]
+                            raise RuntimeError(f"{app} did not start:\n{out}") from None
+                        time.sleep(0.3)
+                yield base, token, runtime
+            finally:
+                proc.terminate()
+                try:
+                    proc.wait(timeout=20)
+                except subprocess.TimeoutExpired:
+                    proc.kill()
+                    proc.wait()
 
 
 def library_fingerprint() -> str:

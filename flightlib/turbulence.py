@@ -78,6 +78,7 @@ von Karman (1948) for the spectrum form.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import control
@@ -649,3 +650,73 @@ def energy_spectrum(k, sigma, L, *, model: str = "von-karman") -> np.ndarray:
     d2 = (-f[0] + 16 * f[1] - 30 * f[2] + 16 * f[3] - f[4]) / (12 * h**2)
     E = x**2 * d2 - x * d1
     return np.where(kk < k0, E * (kk / k0) ** 4, E)
+
+
+__all__ += ["RandomFourierModes", "random_fourier_modes"]
+
+
+@dataclasses.dataclass(frozen=True)
+class RandomFourierModes:
+    """Random Fourier modes of an isotropic field (see `random_fourier_modes`)."""
+
+    wavevector: np.ndarray    # (n, 3) [cycles per unit length]
+    direction: np.ndarray     # (n, 3) unit velocity directions, normal to the wavevector
+    energy_fraction: float    # share of (3/2) sigma^2 that lies below k_max
+
+
+def random_fourier_modes(n_modes, sigma, L, k_max, rng=None, *, model: str = "von-karman",
+                         n_grid: int = 4000) -> RandomFourierModes:
+    """Draw random Fourier modes of isotropic turbulence with energy spectrum `energy_spectrum`.
+
+    Each mode has a wave-number magnitude |k| drawn from E(k) on (0, k_max] (inverse transform
+    of its trapezoidal cumulative integral on a geometric grid of ``n_grid`` points from
+    1e-6 k_max), a direction uniform on the sphere and a unit velocity direction uniform in the
+    plane normal to k (incompressibility). A mode of amplitude sqrt(3 sigma^2 fraction) along
+    its direction, averaged over the modes, has the field's energy below k_max; the modes
+    above k_max are left out, and ``energy_fraction`` says how much that leaves out.
+
+    Parameters
+    ----------
+    n_modes : int
+        Number of modes, >= 1.
+    sigma, L : float
+        Rms of each velocity component and the longitudinal scale L_u, as for
+        `energy_spectrum` (any consistent units).
+    k_max : float
+        Largest wave number kept [cycles per unit of L].
+    rng : None, int or numpy.random.Generator
+        Source of randomness (draws: |k|, then the directions, then the velocity directions).
+    model : {"von-karman", "dryden"}
+    n_grid : int
+        Points of the grid on which the cumulative energy is tabulated, >= 2.
+
+    Returns
+    -------
+    RandomFourierModes
+
+    See Also
+    --------
+    energy_spectrum : the E(k) the magnitudes are drawn from.
+
+    Examples
+    --------
+    >>> modes = random_fourier_modes(4, 1.0, 10.0, 2.0, rng=1)
+    >>> modes.wavevector.shape, bool(np.allclose(np.sum(modes.wavevector * modes.direction, 1), 0))
+    ((4, 3), True)
+    """
+    n_modes = as_int(n_modes, "n_modes", low=1)
+    sigma = as_scalar(sigma, "sigma", positive=True)
+    L = as_scalar(L, "L", positive=True)
+    k_max = as_scalar(k_max, "k_max", positive=True)
+    n_grid = as_int(n_grid, "n_grid", low=2)
+    gen = as_generator(rng)
+    kk = np.geomspace(1e-6 * k_max, k_max, n_grid)
+    E = energy_spectrum(2 * np.pi * kk, sigma, L, model=model)
+    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (E[1:] + E[:-1]) * np.diff(2 * np.pi * kk))])
+    kmag = np.interp(gen.random(n_modes), cdf / cdf[-1], kk)
+    khat = gen.standard_normal((n_modes, 3))
+    khat /= np.linalg.norm(khat, axis=1, keepdims=True)
+    e = gen.standard_normal((n_modes, 3))
+    e -= np.sum(e * khat, axis=1, keepdims=True) * khat
+    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    return RandomFourierModes(kmag[:, None] * khat, e, float(cdf[-1] / (1.5 * sigma**2)))

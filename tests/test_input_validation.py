@@ -125,7 +125,7 @@ def add(func, valid, *, id=None, **facts):
 #: returns, which users read but do not build (their methods with arguments have entries).
 RESULT_TYPES = {
     tr.FourierSeries, tr.PartialFraction, rp.Correlation, rp.Spectrum, rp.SpectralMoments,
-    rp.ProcessRecord, modes.Mode, modes.ModeShape,
+    rp.ProcessRecord, tb.RandomFourierModes, modes.Mode, modes.ModeShape,
     mode_sensitivity.EigenvalueSensitivity, mode_sensitivity.RootSweep, checks.Check,
     adm.FrequencyResponse, ls.Eigensystem, ls.ModalProperties, ls.ChainFactors,
     wm.EnsembleStatistics, wm.Synthesis, ad.MonteCarloVariance, pr.BladeState,
@@ -688,6 +688,9 @@ add(pr.lines_from_simulation, dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, n_sa
     positive=("n_samples",), ndim={"wavenumber": (1,)})
 add(tb.energy_spectrum, dict(k=np.array([0.0, 0.01, 1.0]), sigma=1.0, L=10.0, model="dryden"),
     nonnegative=("k", "sigma"), positive=("L",))   # flightlib.turbulence, used by propeller
+add(tb.random_fourier_modes, dict(n_modes=3, sigma=1.0, L=10.0, k_max=2.0, rng=1, model="dryden",
+                                 n_grid=50),
+    positive=("n_modes", "sigma", "L", "k_max", "n_grid"), allow={"rng": {"array"}})  # seeds
 add(pr.load_spectrum,
     dict(prop=_prop, f=np.array([0.0, 3.0]), sigma=2.0, scale=300.0, model="von-karman",
          point=False, p_max=3),

@@ -24,7 +24,7 @@ from flightlib.propeller import (
     transform_T,
 )
 from flightlib.propeller import _element_forces as element_forces
-from flightlib.turbulence import energy_spectrum
+from flightlib.turbulence import energy_spectrum, random_fourier_modes
 
 PROP = generic_three_blade()
 
@@ -396,22 +396,14 @@ def test_variance_against_monte_carlo_random_fourier_modes():
     point = load_spectrum(prop, [0.0], sigma=sigma, scale=scale, point=True).variance
     rng = np.random.default_rng(2026)
     k_max = 10.0                        # cycles/R; 98.4 % of the energy lies below it at L/R = 10
-    kk = np.geomspace(1e-5, k_max, 4000)
-    E = energy_spectrum(2 * np.pi * kk, sig, ell)
-    cdf = np.concatenate([[0.0], np.cumsum(0.5 * (E[1:] + E[:-1]) * np.diff(2 * np.pi * kk))])
-    fraction = cdf[-1] / (1.5 * sig**2)
     n_modes = 600
-    kmag = np.interp(rng.random(n_modes), cdf / cdf[-1], kk)
-    khat = rng.standard_normal((n_modes, 3))
-    khat /= np.linalg.norm(khat, axis=1, keepdims=True)
-    e = rng.standard_normal((n_modes, 3))
-    e -= np.sum(e * khat, axis=1, keepdims=True) * khat
-    e /= np.linalg.norm(e, axis=1, keepdims=True)
+    modes = random_fourier_modes(n_modes, sig, ell, k_max, rng)
+    fraction = modes.energy_fraction
     theta = 2 * np.pi * np.arange(192) / 192      # > 2 (2 pi k_max + 25): no line aliases
     terms = np.empty((n_modes, 6))
     for n in range(n_modes):
-        z = np.einsum("rjt,j->rt", simulate_gust_response(prop, kmag[n] * khat[n], 0.0,
-                                                          theta), e[n])
+        z = np.einsum("rjt,j->rt", simulate_gust_response(prop, modes.wavevector[n], 0.0,
+                                                          theta), modes.direction[n])
         terms[n] = 0.5 * 6 * sig**2 * fraction * np.mean(np.abs(z) ** 2, axis=-1)
     mc, err = terms.mean(axis=0), terms.std(axis=0) / np.sqrt(n_modes)
     for r in (0, 2, 3, 5):                       # X, Z, L, N

@@ -277,3 +277,27 @@ def test_energy_spectrum_reproduces_the_transverse_spectrum():
             val = quad(integrand, k1, np.inf, limit=400)[0]
             ref = fn(k1, 1.3, 10.0, component="w", form="MIL-F-8785C")[()]
             assert val == pytest.approx(ref, rel=1e-5)
+
+
+def test_random_fourier_modes_are_isotropic_and_keep_the_energy_below_k_max():
+    from scipy.integrate import quad
+
+    from flightlib.turbulence import energy_spectrum, random_fourier_modes
+
+    modes = random_fourier_modes(4000, 1.0, 1.0, 3.0, rng=7)
+    k = np.linalg.norm(modes.wavevector, axis=1)
+    assert np.allclose(np.linalg.norm(modes.direction, axis=1), 1.0)
+    assert np.allclose(np.sum(modes.wavevector * modes.direction, axis=1), 0.0, atol=1e-12)
+    assert k.max() <= 3.0
+    # energy below k_max by adaptive quadrature, against the tabulated trapezoid (4000 geometric
+    # points: relative error well below 1e-4)
+    below = quad(lambda q: energy_spectrum(q, 1.0, 1.0), 0, 2 * np.pi * 3.0, limit=200)[0]
+    assert modes.energy_fraction == pytest.approx(below / 1.5, rel=1e-4)
+    # the directions are uniform on the sphere: each component's mean square is 1/3, within 4
+    # standard errors (the square of a uniform-sphere component has variance 4/45)
+    khat = modes.wavevector / k[:, None]
+    se = np.sqrt(4 / 45 / len(k))
+    assert np.all(np.abs(np.mean(khat**2, axis=0) - 1 / 3) < 4 * se)
+    # |k| follows E: the share of modes below k_max / 3 is the energy share there, within 4 s.e.
+    share = quad(lambda q: energy_spectrum(q, 1.0, 1.0), 0, 2 * np.pi * 1.0, limit=200)[0] / below
+    assert abs(np.mean(k < 1.0) - share) < 4 * np.sqrt(share * (1 - share) / len(k))
