@@ -222,10 +222,19 @@ def _kernel_cpu(base: str, token: str, runtime: Path) -> list[float]:
     client.load_connection_file()
     client.start_channels()
     try:
+        # a new subscriber misses what the kernel publishes before its iopub subscription is
+        # in place (ZeroMQ's slow joiner); wait_for_ready repeats kernel_info until iopub
+        # answers, so the execution's output is not lost
+        client.wait_for_ready(timeout=60)
         out = []
-        client.execute_interactive(KERNEL_CPU, timeout=30, output_hook=lambda m: out.append(
+        client.execute_interactive(KERNEL_CPU, timeout=60, output_hook=lambda m: out.append(
             m["content"].get("text", "")) if m["msg_type"] == "stream" else None)
         return json.loads("".join(out) or "[]")
+    except (RuntimeError, TimeoutError) as exc:
+        # the CPU figure is printed by the benchmark, never asserted: a kernel that does not
+        # answer the side channel leaves it unread ("nan") instead of failing the drag
+        print(f"kernel CPU not read: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return []
     finally:
         client.stop_channels()
 
