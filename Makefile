@@ -40,22 +40,23 @@ book: $(STAMP) $(MATHJAX)
 	echo "Book: $(CURDIR)/$(BUILD)/_build/html/index.html"; \
 	echo "make book took $$(( $$(date +%s) - start )) s"
 
-# The test command, in stages that run one after another (with two Jupyter kernels running at
-# once, a kernel was seen to go idle with its client still waiting for a reply: a hang until the
-# cell timeout). Each chapter is executed twice: once by the book build, once by nbval, which
-# compares every output with the book's (the determinism test).
+# The test command, in stages. Each chapter is executed twice: once by the book build, once by
+# nbval, which compares every output with the book's (the determinism test).
 #   preflight  what the machine needs besides the venv (Chromium), before anything is spent
 #   lint       ruff over the library, tests, benchmarks, book tooling and the chapters' code cells
 #   unit       pytest: everything that needs no built book
 #   book       the book build, executing every chapter (jupyter-cache keeps it between runs)
 #   nbval      every chapter executed again by nbval, outputs compared with the book's
 #   browser    tests of the built book: its executed notebooks, then the pages in Chromium
+# Two stages run side by side where one of them mostly waits on a single kernel: unit beside
+# book, then nbval beside browser (each pair's output is printed whole when it ends, -O). No
+# pair runs two Jupyter kernels at once: unit and browser start none, and with two kernels at
+# once a kernel was seen to go idle with its client still waiting for a reply (a hang until
+# the cell timeout).
 test: preflight $(STAMP)
 	$(MAKE) --no-print-directory lint
-	$(MAKE) --no-print-directory unit
-	$(MAKE) --no-print-directory book
-	$(MAKE) --no-print-directory nbval
-	$(MAKE) --no-print-directory browser
+	$(MAKE) --no-print-directory -j2 -O unit book
+	$(MAKE) --no-print-directory -j2 -O nbval browser
 
 # stdlib only, so it runs with the system python before the venv is made
 preflight:

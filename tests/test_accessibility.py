@@ -1,7 +1,8 @@
 """Accessibility of the built book: axe-core in headless Chromium, text alternatives, MathML.
 
-Run after ``make book`` (``make a11y``; ``.ci/run`` runs it after ``make test``). Each page of
-the table of contents is served and opened exactly as tests/test_browser.py does, and
+Run after ``make book`` (``make a11y``, and ``make test``'s browser stage). Each page of the
+table of contents is served and opened once (conftest's ``book_page``, the page the browser
+test reads), and
 axe-core (shipped inside the pinned ``axe-playwright-python`` package, nothing downloaded)
 checks it against the WCAG 2.0 and 2.1 level A and AA rules: no violation of impact
 "serious" or "critical" is allowed. The results of every page are written to
@@ -19,29 +20,18 @@ from html.parser import HTMLParser
 
 import pytest
 
-from tests.test_browser import HTML, PAGES, ROOT, browser, site  # noqa: F401
+from tests.conftest import BUILD, HTML, PAGES, ROOT
+from tests.test_browser import move_sweep
 
 pytestmark = pytest.mark.browser
 
 WCAG_TAGS = ["wcag2a", "wcag2aa", "wcag21a", "wcag21aa"]
 BLOCKING = {"serious", "critical"}
-RESULTS = ROOT / "build" / "accessibility"
+RESULTS = BUILD / "accessibility"
 CHAPTERS = [d for d in PAGES if d.startswith("chapters/")]
 
 #: an alternative text that is only a file name or path, e.g. "../_images/3f2a...c1.png"
 FILE_NAME = re.compile(r"^\S*\.(png|jpe?g|gif|svg|webp)$", re.IGNORECASE)
-
-
-def _open(browser, url):  # noqa: F811
-    """Open ``url`` and wait for MathJax, as tests/test_browser.py does, with a patient timeout
-    (a long chapter on a loaded two-core machine took over 30 s to load)."""
-    page = browser.new_page(viewport={"width": 1280, "height": 900})
-    page.set_default_timeout(180_000)
-    response = page.goto(url, wait_until="load")
-    assert response is not None and response.ok, f"{url} answered {response and response.status}"
-    page.wait_for_function("!window.MathJax || (MathJax.startup && MathJax.startup.promise)")
-    page.evaluate("window.MathJax ? MathJax.startup.promise : null")
-    return page, []
 
 
 def _axe(page) -> dict:
@@ -51,13 +41,11 @@ def _axe(page) -> dict:
     return Axe().run(page, options=options).response
 
 
+@pytest.mark.axe
 @pytest.mark.parametrize("doc", PAGES)
-def test_no_serious_wcag_violations(site, browser, doc):  # noqa: F811
-    page, _ = _open(browser, f"{site}/{doc}.html")
-    try:
-        response = _axe(page)
-    finally:
-        page.close()
+def test_no_serious_wcag_violations(book_page, doc):
+    page, _ = book_page(doc)
+    response = _axe(page)
     violations = [{"id": v["id"], "impact": v["impact"], "help": v["help"],
                    "nodes": [n["html"][:160] for n in v["nodes"]]}
                   for v in response["violations"]]
@@ -98,33 +86,26 @@ def test_every_figure_has_a_real_text_alternative(doc):
 
 
 @pytest.mark.parametrize("doc", CHAPTERS)
-def test_equations_carry_assistive_mathml(site, browser, doc):  # noqa: F811
-    page, _ = _open(browser, f"{site}/{doc}.html")
-    try:
-        counts = page.evaluate("""[document.querySelectorAll('mjx-container').length,
-            document.querySelectorAll('mjx-container > mjx-assistive-mml math').length,
-            MathJax.startup.document.menu.settings.assistiveMml]""")
-    finally:
-        page.close()
+def test_equations_carry_assistive_mathml(book_page, doc):
+    page, _ = book_page(doc)
+    counts = page.evaluate("""[document.querySelectorAll('mjx-container').length,
+        document.querySelectorAll('mjx-container > mjx-assistive-mml math').length,
+        MathJax.startup.document.menu.settings.assistiveMml]""")
     total, assistive, setting = counts
     assert setting is True, f"{doc}: MathJax's assistive MathML is switched off"
     assert total and assistive == total, f"{doc}: {total - assistive} of {total} equations " \
         "have no assistive MathML"
 
 
-def test_sweep_alternative_follows_the_frame(site, browser):  # noqa: F811
+def test_sweep_alternative_follows_the_frame(book_page):
     doc = next(d for d in CHAPTERS if ".sweep(" in (ROOT / f"{d}.md").read_text())
-    page, _ = _open(browser, f"{site}/{doc}.html")
-    try:
-        animation = page.locator("div.animation").first
-        image, slider = animation.locator("img").first, animation.locator("input[type=range]")
-        first_alt = image.get_attribute("alt")
-        assert first_alt and "frame 1 of" in first_alt
-        assert slider.get_attribute("aria-label")
-        last = int(slider.get_attribute("max"))
-        slider.evaluate(f"(el) => {{ el.value = {last}; el.dispatchEvent(new Event('input')); }}")
-        page.wait_for_timeout(100)
-        assert f"frame {last + 1} of {last + 1}" in image.get_attribute("alt")
-        assert slider.get_attribute("aria-valuetext") != ""
-    finally:
-        page.close()
+    page, _ = book_page(doc)
+    animation = page.locator("div.animation").first
+    image, slider = animation.locator("img").first, animation.locator("input[type=range]")
+    frames = int(slider.get_attribute("max")) + 1
+    shown = int(slider.input_value())
+    assert f"frame {shown + 1} of {frames}" in (image.get_attribute("alt") or "")
+    assert slider.get_attribute("aria-label")
+    target = move_sweep(page, 0)
+    assert f"frame {target + 1} of {frames}" in image.get_attribute("alt")
+    assert slider.get_attribute("aria-valuetext") != ""
