@@ -80,13 +80,24 @@ PROBE_JS = """
 """
 
 
-def chapters_with_explorers() -> list[tuple[Path, str]]:
-    """(chapter, explorer class name) for every chapter that builds an explorer widget."""
+def chapters_with_explorers(only=None) -> list[tuple[Path, str]]:
+    """(chapter, explorer class name) for every chapter that builds an explorer widget.
+
+    ``only``: names (or leading parts of names, e.g. ``"05"``) of the chapters to keep; by
+    default the comma-separated list in the environment variable ``DRAG_CHAPTERS``, if set.
+    """
+    if only is None:
+        only = [s for s in os.environ.get("DRAG_CHAPTERS", "").split(",") if s.strip()]
+    only = [s.strip() for s in only]
     found = []
     for path in sorted((ROOT / "chapters").glob("*.md")):
+        if only and not any(path.stem.startswith(s) for s in only):
+            continue
         match = re.search(r"=\s*(\w+Explorer)\(\)", path.read_text())
         if match and ".widget()" in path.read_text():
             found.append((path, match.group(1)))
+    if only and not found:
+        raise ValueError(f"no chapter with an explorer matches {only}")
     return found
 
 
@@ -202,7 +213,7 @@ KERNEL_CPU = """
 import json as _json, gc as _gc
 from flightlib.explorers import LiveFigure as _LF
 _live = [o for o in _gc.get_objects() if isinstance(o, _LF)]
-print(_json.dumps(_live[-1].cpu_s if _live else []))
+print(_json.dumps(_live[-1].draft_cpu_s if _live else []))
 """
 
 
@@ -322,11 +333,21 @@ def table(records: list[dict]) -> str:
     return "\n".join(lines)
 
 
-def main() -> None:
+def main(argv=None) -> None:
+    """Print the drag table. ``argv``: command-line arguments, the chapters to drag (see
+    `chapters_with_explorers`); ``None`` (as `benchmarks/run.py` calls it) drags every one,
+    or those of ``DRAG_CHAPTERS``."""
+    import argparse
+
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("chapters", nargs="*", help="chapters to drag (e.g. 03 05); default: "
+                        "$DRAG_CHAPTERS, else every chapter with an explorer")
+    args = parser.parse_args([] if argv is None else argv)
+    chapters = chapters_with_explorers(args.chapters or None)
     print("Drags in a real JupyterLab (targets: >= 8 distinct frames/s, median lag < 100 ms)")
     print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
     t0 = time.monotonic()
-    records = run_session(log=lambda s: print("  " + s, flush=True))
+    records = run_session(chapters, log=lambda s: print("  " + s, flush=True))
     print(table(records))
     print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())}; "
           f"session took {time.monotonic() - t0:.0f} s")
@@ -334,4 +355,4 @@ def main() -> None:
 
 if __name__ == "__main__":
     sys.path.insert(0, str(ROOT))
-    main()
+    main(sys.argv[1:])

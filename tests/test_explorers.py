@@ -112,9 +112,11 @@ def test_live_figure_draws_each_change_at_once_outside_an_event_loop(explorer):
     assert any(k.startswith("flightlib-shows:") for k in live.image._dom_classes)
 
 
-def test_live_figure_coalesces_a_burst_of_changes(explorer):
-    """In the kernel (an event loop), a burst of slider changes gives one draft of the newest
-    values, then, once they rest, one full frame of the same values: no stale frame."""
+def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
+    """In the kernel (an event loop), a change is drawn at once as a draft (the kernel stays
+    busy, and the page holds its newer values, until the frame is out); more changes in the
+    same turn of the loop give one more draft, of the newest values; once they rest, one full
+    frame of the same values, `settle_s` after the last change: no stale frame."""
     import asyncio
 
     box = explorer.widget()
@@ -124,22 +126,53 @@ def test_live_figure_coalesces_a_burst_of_changes(explorer):
     burst = _values_along(control, 6)[1:]
 
     async def drag():
+        loop = asyncio.get_running_loop()
         frames = live.frames
-        for value in burst:
+        slider.value = burst[0]
+        first = (live.frames - frames, live.image.format, live.shown)
+        for value in burst[1:]:
             slider.value = value
-        assert live.frames == frames, "a change was drawn synchronously"
+        coalesced = live.frames - frames
         await asyncio.sleep(0)          # the one scheduled redraw runs
         await asyncio.sleep(0.01)
         draft, shown_draft, draft_format = live.frames, live.shown, live.image.format
+        # the rest frame is due settle_s after the last change, not the first
+        due = live._settle_timer.when() - loop.time()
         await asyncio.sleep(live.settle_s + 0.2)
-        return frames, draft, shown_draft, draft_format
+        return frames, first, coalesced, draft, shown_draft, draft_format, due
 
-    frames, draft, shown_draft, draft_format = asyncio.run(drag())
-    assert draft == frames + 1, f"{draft - frames} frames for a burst of {len(burst)} changes"
+    frames, first, coalesced, draft, shown_draft, draft_format, due = asyncio.run(drag())
+    assert first == (1, "jpeg", live.caption({control.name: burst[0]})), \
+        "the first change was not drawn at once as a draft of its value"
+    assert coalesced == 1, f"{coalesced} frames drawn synchronously for a burst of {len(burst)}"
+    assert draft == frames + 2, f"{draft - frames} drafts for a burst of {len(burst)} changes"
+    assert 0.0 < due <= live.settle_s
     assert live.frames == draft + 1, "no full frame once the slider rested"
     assert (draft_format, live.image.format) == ("jpeg", "png")
     expected = live.caption({control.name: slider.value})
     assert shown_draft == live.shown == expected
+
+
+def test_live_figure_draws_each_change_of_a_drag_at_once(explorer):
+    """Changes that come in separate turns of the event loop (one comm message each, as the
+    page sends them) are each drawn before the handler returns, with no delay."""
+    import asyncio
+
+    live = explorer.widget().live
+    control = _first_slider(explorer)
+    slider = live.sliders[control.name]
+    values = _values_along(control, 4)[1:]
+
+    async def drag():
+        shown = []
+        for value in values:
+            slider.value = value
+            shown.append(live.shown)
+            await asyncio.sleep(0.001)  # the next message comes in a later turn
+        return shown
+
+    shown = asyncio.run(drag())
+    assert shown == [live.caption({control.name: v}) for v in values]
 
 
 def _pixels(png: bytes) -> np.ndarray:

@@ -330,11 +330,15 @@ class Explorer:
         else:
             self.render()
         buf = io.BytesIO()
-        rgb = Image.fromarray(np.asarray(self.figure.canvas.buffer_rgba())[..., :3])
+        # the canvas's RGBA buffer read in place as RGBX (no copy; the JPEG encoder takes
+        # RGBX as it is, which halves a draft's encoding time), alpha dropped
+        canvas = self.figure.canvas
+        image = Image.frombuffer("RGBX", canvas.get_width_height(), canvas.buffer_rgba(),
+                                 "raw", "RGBX", 0, 1)
         if fmt == "png":
-            rgb.save(buf, format="png", compress_level=1)
+            image.convert("RGB").save(buf, format="png", compress_level=1)
         else:
-            rgb.save(buf, format="jpeg", quality=90, subsampling=0)
+            image.save(buf, format="jpeg", quality=90, subsampling=0)
         return buf.getvalue()
 
     def timed_update(self, **values) -> float:
@@ -359,12 +363,12 @@ class Explorer:
 
         The sliders send their value continuously while dragged. The figure is one
         ``ipywidgets.Image`` whose PNG is replaced in place (the output area never grows or
-        flickers), driven by `LiveFigure`: a change only records the newest values and
-        schedules one redraw on the kernel's event loop if none is pending, so a redraw always
+        flickers), driven by `LiveFigure`: a change is drawn at once, and the page, which keeps
+        one update in flight, sends its newest value when the frame is out, so a redraw always
         draws the newest values and stale ones are dropped. While the sliders move the redraw
-        is a draft (blitted, and coarser where the explorer's ``draft`` grid says so); once
-        they rest for `LiveFigure.settle_s` the same values are drawn again in full, which is
-        the figure the static `sweep` shows.
+        is a draft (blitted, and cheaper where the explorer's ``compute``/``draw`` look at
+        ``drafting``); once they rest for `LiveFigure.settle_s` the same values are drawn again
+        in full, which is the figure the static `sweep` shows.
         """
         import ipywidgets as w
 
@@ -519,21 +523,27 @@ def _shown(value) -> str:
 class LiveFigure:
     """The figure of a live explorer, redrawn as its sliders move, never behind them.
 
-    ipykernel handles the comm messages of the sliders one after another on its shell
-    channel. A slider observer that drew at once would draw every value the browser sent,
-    in order, however late; this one only records the newest values and, if no redraw is
-    pending, schedules one on the kernel's event loop (``call_soon``). Values that arrive
-    before that redraw runs replace each other, so the redraw draws the newest and the
-    stale ones are never drawn. (The browser side, ipywidgets' ``WidgetModel``, keeps at
-    most one update of a slider in flight until the kernel reports idle, and sends the
-    newest value then; so while a redraw runs, at most the newest value waits.)
+    The page keeps the kernel fed with the newest value only: ipywidgets' ``WidgetModel``
+    keeps at most one update of a slider in flight, and sends the next one (the newest value,
+    older ones merged away) only when the kernel reports idle after handling it. The kernel
+    reports idle only when the comm handler returns, so a change is drawn at once, inside the
+    handler: while a frame is drawn the newest value waits in the page, where newer values
+    replace it, rather than in the kernel's queue, where it would go stale. The next frame
+    therefore always shows the newest value the page had when the kernel became free, with no
+    fixed delay and no queue of old frames.
 
-    A redraw during a drag is a draft: ``explorer.drafting`` is True (an explorer may then
-    compute on a coarser grid), the figure is blitted (`Explorer.render`) and sent as a JPEG
-    (`Explorer.jpeg`: a third of a PNG's encoding time). When no change has come for
-    `settle_s` seconds, the same values are drawn again in full, with a full
-    ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at those values.
-    Outside an event loop (a plain script, the tests) every change is drawn in full at once.
+    Changes that arrive in one turn of the kernel's event loop (several sliders set by code in
+    a cell, or messages that queued while a frame was drawn) are coalesced: the first is
+    drawn at once, the rest only record the newest values and schedule one redraw on the
+    event loop (``call_soon``), which draws the newest; stale ones are never drawn.
+
+    A redraw while the sliders move is a draft: ``explorer.drafting`` is True (an explorer
+    may then compute on a coarser grid or leave out a readout), the figure is blitted
+    (`Explorer.render`) and sent as a JPEG (`Explorer.jpeg`: a third of a PNG's encoding
+    time). When no change has come for `settle_s` seconds, the same values are drawn again in
+    full, with a full ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at
+    those values. Outside an event loop (a plain script, the tests) every change is drawn in
+    full at once.
 
     Parameters
     ----------
@@ -556,9 +566,11 @@ class LiveFigure:
         Slider changes received so far.
     cpu_s : list of float
         CPU seconds of each frame (compute, draw and encoding).
+    draft_cpu_s : list of float
+        The same for the drafts alone (the frames drawn while the sliders move).
     """
 
-    #: Seconds without a change after which a draft is redrawn in full.
+    #: Seconds without a change after which a draft is redrawn in full (the rest delay).
     settle_s = 0.25
 
     def __init__(self, explorer: Explorer, sliders: dict):
@@ -574,7 +586,10 @@ class LiveFigure:
         self.frames = 0
         self.changes = 0
         self.cpu_s: list[float] = []
-        self._scheduled = False
+        self.draft_cpu_s: list[float] = []
+        self._scheduled = False      # a redraw is scheduled on the event loop
+        self._drew_this_turn = False  # a draft was drawn in this turn of the event loop
+        self._settle_timer = None
         self._draft_shown = False
         self.latest = self._values()
         width, height = explorer.figure.canvas.get_width_height()
@@ -602,16 +617,27 @@ class LiveFigure:
         if loop is None:
             self._send(draft=False)
             return
-        self._scheduled = True
-        loop.call_soon(self._redraw, loop)
+        if self._drew_this_turn:     # a burst: one more redraw, of the newest values
+            self._scheduled = True
+            loop.call_soon(self._redraw, loop)
+            return
+        self._redraw(loop)           # at once: the kernel stays busy until the frame is out
+
+    def _new_turn(self) -> None:
+        self._drew_this_turn = False
 
     def _redraw(self, loop) -> None:
         self._scheduled = False
         self._send(draft=True)
-        loop.call_later(self.settle_s, self._settle, self.changes)
+        self._drew_this_turn = True
+        loop.call_soon(self._new_turn)
+        if self._settle_timer is not None:
+            self._settle_timer.cancel()
+        self._settle_timer = loop.call_later(self.settle_s, self._settle)
 
-    def _settle(self, changes: int) -> None:
-        if changes == self.changes and not self._scheduled and self._draft_shown:
+    def _settle(self) -> None:
+        self._settle_timer = None
+        if not self._scheduled and self._draft_shown:
             self._send(draft=False)
 
     def _send(self, draft: bool) -> None:
@@ -635,6 +661,8 @@ class LiveFigure:
         self._draft_shown = draft
         self.frames += 1
         self.cpu_s.append(time.process_time() - c0)
+        if draft:
+            self.draft_cpu_s.append(self.cpu_s[-1])
 
 
 def all_explorers() -> list[type[Explorer]]:
