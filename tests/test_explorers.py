@@ -211,3 +211,23 @@ def test_live_figure_at_rest_is_the_static_sweep_frame(explorer):
     differ = np.any(sweep[mask] != live[mask], axis=-1)
     assert not differ.any(), (f"{int(differ.sum())} pixels differ outside the title band "
                               f"(rows {top}-{bottom} of {height} excluded)")
+
+
+def test_blitted_text_from_cached_glyphs_has_the_same_pixels(explorer):
+    """`Explorer.render` draws the animated texts from cached glyph bitmaps; along a drag of
+    the first slider (the cache filling and then hit) every blitted frame has exactly the
+    pixels of the same frame drawn with matplotlib's own text rendering."""
+    control = _first_slider(explorer)
+    for value in _values_along(control, 7) + _values_along(control, 4):
+        explorer.update(**{control.name: value})
+        explorer.render()
+        cached = np.asarray(explorer.figure.canvas.buffer_rgba()).copy()
+        explorer.glyph_cache = False
+        try:
+            explorer.render()
+        finally:
+            explorer.glyph_cache = True
+        plain = np.asarray(explorer.figure.canvas.buffer_rgba())
+        differ = np.any(cached != plain, axis=-1)
+        assert not differ.any(), f"{int(differ.sum())} pixels differ at {value}"
+    assert explorer._glyphs.bitmaps, "no glyph was drawn from the cache"

@@ -281,10 +281,21 @@ class Explorer:
         key += [(t.get_text(), t.get_visible()) for t in self.figure.texts if id(t) not in dyn]
         return tuple(key)
 
+    #: How many backgrounds `render` keeps (one per setting of the static parts: an explorer
+    #: whose axis limits step between a few levels finds each level's background again).
+    background_cache = 6
+    #: Whether `render` draws the animated texts from cached glyphs (False: matplotlib's own
+    #: text drawing; the test compares the two).
+    glyph_cache = True
+
     def render(self) -> None:
         """Draw the figure on its Agg canvas (what a redraw costs; used by the benchmarks).
 
-        Blitted when the subclass lists its `animated_artists` and nothing else changed.
+        Blitted when the subclass lists its `animated_artists` and nothing else changed: the
+        background (everything else) is drawn once per setting of the static parts and kept
+        (the last `background_cache` of them), and the animated artists are drawn over it,
+        their text from cached glyph bitmaps (`_GlyphCache`: the same pixels, without
+        FreeType's layout and rasterization at every frame).
         """
         canvas = self.figure.canvas
         dynamic = [a for a in self.animated_artists() if a is not None]
@@ -292,17 +303,28 @@ class Explorer:
             canvas.draw()
             return
         key = self._static_key(dynamic)
-        if getattr(self, "_background", None) is None or key != self._background_key:
+        backgrounds = self.__dict__.setdefault("_backgrounds", {})
+        if key not in backgrounds:
             shown = [a.get_visible() for a in dynamic]
             for a in dynamic:
                 a.set_visible(False)
             canvas.draw()
-            self._background = canvas.copy_from_bbox(self.figure.bbox)
-            self._background_key = key
+            backgrounds[key] = canvas.copy_from_bbox(self.figure.bbox)
+            while len(backgrounds) > self.background_cache:
+                backgrounds.pop(next(iter(backgrounds)))     # the oldest
             for a, v in zip(dynamic, shown, strict=True):
                 a.set_visible(v)
         else:
-            canvas.restore_region(self._background)
+            backgrounds[key] = backgrounds.pop(key)          # now the newest
+            canvas.restore_region(backgrounds[key])
+        if not self.glyph_cache:
+            self._draw_animated(dynamic)
+            return
+        glyphs = self.__dict__.setdefault("_glyphs", _GlyphCache())
+        with glyphs.installed(canvas.get_renderer()):
+            self._draw_animated(dynamic)
+
+    def _draw_animated(self, dynamic) -> None:
         for a in dynamic:
             if a.get_visible():
                 (a.axes or self.figure).draw_artist(a)
@@ -436,6 +458,85 @@ class Explorer:
         description = alt.strip() if alt is not None else _figure_description(self.figure)
         settings = [f"{control.label} = {shown(v)}" for v in frames]
         return HTML(_accessible_animation(html, description, control.label, settings))
+
+
+_IDENTITY_16_16 = np.array([[0x10000, 0], [0, 0x10000]])   # FreeType's 16.16 unit matrix
+
+
+class _GlyphCache:
+    """Agg text drawing with the glyph layouts and bitmaps kept between frames.
+
+    Matplotlib's Agg renderer lays a string out with FreeType and renders every glyph at
+    every draw; for the readouts of an explorer, redrawn at every frame of a drag, that is
+    most of a blitted redraw. This draws the same glyphs the same way
+    (``RendererAgg._draw_text_glyphs_and_boxes``): each glyph is rendered at its position in
+    1/64 pixel, and a glyph moved by whole pixels has the same bitmap moved by as many
+    pixels, so the bitmap is kept per glyph, size and sub-pixel offset, and the layout per
+    string and font. Mathtext, rotated, non-antialiased text or text with font features or
+    a language falls back to the renderer's own ``draw_text``.
+    """
+
+    #: entries kept before a cache is emptied (a glyph bitmap is a few hundred bytes)
+    limit = 20000
+
+    def __init__(self):
+        self.layouts: dict = {}
+        self.bitmaps: dict = {}
+
+    def installed(self, renderer):
+        """Context manager: ``renderer.draw_text`` goes through this cache meanwhile."""
+        from contextlib import contextmanager
+
+        @contextmanager
+        def patch():
+            renderer.draw_text = lambda *args, **kwargs: self.draw_text(renderer, *args,
+                                                                        **kwargs)
+            try:
+                yield
+            finally:
+                del renderer.draw_text
+
+        return patch()
+
+    def draw_text(self, renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
+        from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag
+        from matplotlib.ft2font import RenderMode
+
+        plain = (not ismath and angle == 0 and gc.get_antialiased()
+                 and (mtext is None or (not mtext.get_fontfeatures()
+                                        and not mtext.get_language())))
+        if not plain:
+            return RendererAgg.draw_text(renderer, gc, x, y, s, prop, angle, ismath, mtext)
+        if len(self.bitmaps) > self.limit or len(self.layouts) > self.limit:
+            self.layouts.clear()
+            self.bitmaps.clear()
+        size = prop.get_size_in_points()
+        flags = get_hinting_flag()
+        lkey = (s, hash(prop), size, renderer.dpi, flags)
+        items = self.layouts.get(lkey)
+        if items is None:
+            font = renderer._prepare_font(prop)
+            items = [(item.ft_object, item.glyph_index, item.x, item.y)
+                     for item in font._layout(s, flags=flags)]
+            self.layouts[lkey] = items
+        height = renderer.height
+        draw = renderer._renderer.draw_text_image
+        for font, glyph, dx, dy in items:
+            # the pen position in 26.6 fixed point, as _draw_text_glyphs_and_boxes sets it
+            px, py = round(0x40 * (x + dx)), round(0x40 * (height - y + dy))
+            bkey = (id(font), glyph, size, renderer.dpi, flags, px & 0x3F, py & 0x3F)
+            hit = self.bitmaps.get(bkey)
+            if hit is None:
+                font.set_size(size, renderer.dpi)
+                font._set_transform(_IDENTITY_16_16, [px & 0x3F, py & 0x3F])
+                bitmap = font._render_glyph(glyph, flags, RenderMode.NORMAL)
+                hit = (bitmap.buffer.copy(), bitmap.left, bitmap.top, font)
+                self.bitmaps[bkey] = hit    # font kept alive with it, so its id stays unique
+            buffer, left, top, _ = hit
+            # draw_text_image's y is downwards & the bitmap bottom side
+            draw(buffer, left + (px >> 6), int(height) - (top + (py >> 6)) + buffer.shape[0],
+                 0, gc)
+        return None
 
 
 def _plain(text: str) -> str:

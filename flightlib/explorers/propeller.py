@@ -72,14 +72,24 @@ class PropellerGustExplorer(Explorer):
         self.ax_t.legend(loc="upper right", fontsize=10)
         self.info = self.strip_text(1)
 
+    def _propeller(self, J, blades):
+        """The propeller and its azimuth harmonics, which depend on J and B only: kept for
+        the last pair, so that a drag of the gust's wavelength or direction skips them (they
+        are two fifths of an update)."""
+        key = (float(J), int(blades))
+        if getattr(self, "_propeller_key", None) != key:
+            prop = pr.generic_three_blade(blades=int(blades), advance_ratio=float(J) / math.pi)
+            self._propeller_value = (prop, pr.azimuth_harmonics(prop))
+            self._propeller_key = key
+        return self._propeller_value
+
     def compute(self, wavelength, psi, J, blades):
-        prop = pr.generic_three_blade(blades=int(blades), advance_ratio=float(J) / math.pi)
         lam_w = float(wavelength)
         if not lam_w > 0:
             raise ValueError(f"wavelength must be positive, got {wavelength}")
+        prop, harmonics = self._propeller(J, blades)
         a = math.radians(float(psi))
         k = np.array([math.cos(a), 0.0, math.sin(a)]) / lam_w            # cycles per radius
-        harmonics = pr.azimuth_harmonics(prop)
         lines = pr.propeller_transfer_lines(prop, k, 0.0, harmonics=harmonics)
         Zw = lines.amplitude[2, 2]                                         # Z from w'
         # real gust cos(2 pi k.r') = (e^{+} + e^{-})/2; a real kernel maps e^{-} to the conjugate

@@ -92,22 +92,38 @@ class CrossingExplorer(Explorer):
         self.info = self.strip_text(2)
         self._levels = levels
 
+    def _paths(self, shape, bandwidth, seed):
+        """What does not depend on the level (the paths, their rms and the counts at
+        `_LEVELS`, the predicted sigma), kept for the last setting: a drag of the level
+        slider recomputes only the crossings of the chosen level."""
+        key = (shape, float(bandwidth), int(seed))
+        if getattr(self, "_paths_key", None) != key:
+            sigma = 1.0
+            spectrum, sigma_dot, note = _model(shape, float(bandwidth), sigma)
+            duration = 600.0 / bandwidth
+            dt = duration / _N
+            rec = rp.gaussian_process(spectrum, duration, dt, rng=int(seed), n_paths=_PATHS)
+            counts = np.array([lc.count_upcrossings(rec.x, v * sigma).sum() for v in _LEVELS])
+            # Predicted with the spectrum's own sigma (the Dryden cut lowers it slightly).
+            sig_pred = sigma if not note else rp.spectral_moments(spectrum, omega_max=20 *
+                                                                  bandwidth).sigma
+            shown = rec.t < _SPAN / bandwidth
+            self._paths_value = {
+                "rec": rec, "sigma": sigma, "sigma_dot": sigma_dot, "note": note,
+                "duration": duration, "counts": counts, "sig_pred": sig_pred,
+                "rms": float(np.sqrt(np.mean(rec.x**2))),   # normalise by the sample rms
+                "t": rec.t[shown] * bandwidth, "x": rec.x[0, shown]}
+            self._paths_key = key
+        return self._paths_value
+
     def compute(self, shape, level, bandwidth, seed):
-        sigma = 1.0
-        spectrum, sigma_dot, note = _model(shape, float(bandwidth), sigma)
-        duration = 600.0 / bandwidth
-        dt = duration / _N
-        rec = rp.gaussian_process(spectrum, duration, dt, rng=int(seed), n_paths=_PATHS)
-        s = float(np.sqrt(np.mean(rec.x**2)))  # normalise by the sample rms
-        counts = np.array([lc.count_upcrossings(rec.x, v * sigma).sum() for v in _LEVELS])
+        d = self._paths(shape, bandwidth, seed)
+        rec, sigma, sigma_dot, note = d["rec"], d["sigma"], d["sigma_dot"], d["note"]
+        duration, counts, sig_pred, s = d["duration"], d["counts"], d["sig_pred"], d["rms"]
         total = _PATHS * duration
         n_here = int(lc.count_upcrossings(rec.x, level * sigma).sum())
-        shown = rec.t < _SPAN / bandwidth
-        t, x = rec.t[shown] * bandwidth, rec.x[0, shown]
+        t, x = d["t"], d["x"]
         up = np.flatnonzero((x[:-1] < level * sigma) & (x[1:] >= level * sigma)) + 1
-        # Predicted with the spectrum's own sigma (the Dryden cut lowers it slightly).
-        sig_pred = sigma if not note else rp.spectral_moments(spectrum, omega_max=20 *
-                                                              bandwidth).sigma
         nu0 = float(lc.crossing_rate(0.0, sig_pred, sigma_dot))  # normalises the plot
         return {
             "t": t, "x": x / sigma, "level": level, "t_up": t[up], "nu0": nu0,

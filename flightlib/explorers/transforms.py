@@ -99,8 +99,12 @@ class PoleZeroExplorer(Explorer):
             line.set_visible(True)
             line.set_ydata(values / r["scale"])
             line.set_label(name)
-        # outside the axes, right of the curves: a legend box never covers one
-        self.legend = self.ax_t.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0),
-                                       borderaxespad=0.0, fontsize=11)
+        # outside the axes, right of the curves: a legend box never covers one; made again
+        # only when its entries change (making one costs as much as drawing the curves)
+        entries = tuple(line.get_label() for line in [self.total, *self.terms])
+        if getattr(self, "_legend_entries", None) != entries:
+            self.legend = self.ax_t.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0),
+                                           borderaxespad=0.0, fontsize=11)
+            self._legend_entries = entries
         self.info.set_text(f"max |x| = {r['scale']:.3g}   x(0+) = {r['x0']:.3g}\n"
                            f"{r['verdict']}")
