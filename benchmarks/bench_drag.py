@@ -13,10 +13,13 @@ image, see `LiveFigure`). From these, per explorer:
 * frames per second: distinct frames / drag duration;
 * lag: for each of those frames, the time from the input event at which the slider took the
   value the frame shows to the frame's load; the median is printed;
-* settle: from the release to the first image that shows the released value, and whether
-  any image showing another value came after it (a stale frame replayed);
-* kernel CPU per frame: the CPU seconds the kernel spent per frame (compute, draw, PNG),
-  read from the explorer's `LiveFigure` afterwards.
+* settle: from the release to the first image that shows the released value, against one
+  update interval, here the live figure's rest delay `LiveFigure.settle_s` (0.25 s: the time
+  after the last change at which it draws the rest frame), and whether any image showing
+  another value came after it (a stale frame replayed);
+* kernel figures per draft, read from the explorer's `LiveFigure` afterwards: CPU seconds
+  (compute, draw, JPEG), wall-clock seconds, and the wait from one draft handed to the comm
+  to the next value's arrival (the round trip through the server and the page).
 
 ``main()`` prints the table (``make bench``); ``tests/test_lab_drag.py`` runs the same
 session and asserts only that each explorer showed a frame and settled on the released value.
@@ -144,9 +147,18 @@ def _matches(value: float, unencoded: float, kind: str) -> bool:
     return abs(value - unencoded) <= 1e-9 * max(1.0, abs(value))
 
 
-def analyse(probe: dict, kind: str, index: int, cpu_s: list[float] | None = None) -> dict:
+def analyse(probe: dict, kind: str, index: int, kernel: dict | None = None) -> dict:
     """Figures of one drag from the page's records (see the module docstring); ``kind`` is
-    the dragged control's kind, ``index`` its place in `LiveFigure.caption`."""
+    the dragged control's kind, ``index`` its place in `LiveFigure.caption`, ``kernel`` the
+    LiveFigure's own records (``draft_cpu_s``, ``draft_wall_s``, ``wait_s``), if read."""
+    from flightlib.explorers import LiveFigure
+
+    kernel = kernel or {}
+
+    def median_ms(name):
+        values = kernel.get(name) or []
+        return 1e3 * statistics.median(values) if values else float("nan")
+
     inputs = probe["inputs"]                   # [t, slider units]
     frames = []                                # [t, value of the first control shown]
     for t, title in probe["frames"]:
@@ -185,7 +197,10 @@ def analyse(probe: dict, kind: str, index: int, cpu_s: list[float] | None = None
         "fps": distinct / duration if duration else float("nan"), "duration_s": duration,
         "lag_ms": statistics.median(lags) if lags else float("nan"),
         "settle_ms": settle, "stale_replay": stale, "last_shows_release": last_ok,
-        "cpu_ms": 1e3 * statistics.median(cpu_s) if cpu_s else float("nan"),
+        "update_interval_ms": 1e3 * LiveFigure.settle_s,
+        "settled_in_time": settle is not None and settle <= 1e3 * LiveFigure.settle_s,
+        "cpu_ms": median_ms("draft_cpu_s"), "kernel_ms": median_ms("draft_wall_s"),
+        "wait_ms": median_ms("wait_s"),
     }
 
 
@@ -213,22 +228,24 @@ KERNEL_CPU = """
 import json as _json, gc as _gc
 from flightlib.explorers import LiveFigure as _LF
 _live = [o for o in _gc.get_objects() if isinstance(o, _LF)]
-print(_json.dumps(_live[-1].draft_cpu_s if _live else []))
+print(_json.dumps({k: getattr(_live[-1], k) for k in ("draft_cpu_s", "draft_wall_s", "wait_s")}
+                  if _live else {}))
 """
 
 
-def _kernel_cpu(base: str, token: str, runtime: Path) -> list[float]:
-    """CPU seconds per frame recorded by the chapter's LiveFigure, read through a new
-    client connection to the running kernel."""
+def _kernel_cpu(base: str, token: str, runtime: Path) -> dict:
+    """The chapter's LiveFigure's records of its drafts (CPU and wall-clock seconds of each,
+    and the waits between them), read through a new client connection to the running
+    kernel; ``{}`` if they cannot be read."""
     import jupyter_client
 
     with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
         kernels = json.loads(r.read())
     if not kernels:
-        return []
+        return {}
     files = sorted(runtime.rglob(f"kernel-{kernels[0]['id']}.json"))
     if not files:
-        return []
+        return {}
     client = jupyter_client.BlockingKernelClient(connection_file=str(files[0]))
     client.load_connection_file()
     client.start_channels()
@@ -240,12 +257,12 @@ def _kernel_cpu(base: str, token: str, runtime: Path) -> list[float]:
         out = []
         client.execute_interactive(KERNEL_CPU, timeout=60, output_hook=lambda m: out.append(
             m["content"].get("text", "")) if m["msg_type"] == "stream" else None)
-        return json.loads("".join(out) or "[]")
+        return json.loads("".join(out) or "{}")
     except (RuntimeError, TimeoutError) as exc:
         # the CPU figure is printed by the benchmark, never asserted: a kernel that does not
         # answer the side channel leaves it unread ("nan") instead of failing the drag
         print(f"kernel CPU not read: {type(exc).__name__}: {exc}", file=sys.stderr)
-        return []
+        return {}
     finally:
         client.stop_channels()
 
@@ -320,16 +337,26 @@ def run_session(chapters=None, log=print) -> list[dict]:
 
 
 def table(records: list[dict]) -> str:
+    """The drag figures, one row per explorer. ``kernel ms``: wall-clock time of a draft in
+    the kernel (its ``CPU ms`` and the waits for the CPU on a shared machine); ``wait ms``:
+    from a draft handed to the comm to the next value's arrival (the round trip through the
+    server and the page, when the kernel is free); ``settle ms``: from the release to the
+    first image of the released value, against the update interval (the rest delay
+    `LiveFigure.settle_s`)."""
     head = (f"{'explorer':24s} {'slider':10s} {'inputs':>6s} {'frames':>6s} {'fps':>5s} "
-            f"{'lag ms':>6s} {'settle ms':>9s} {'CPU ms':>6s}  replay  verdict")
+            f"{'lag ms':>6s} {'settle ms':>9s} {'CPU ms':>6s} {'kernel ms':>9s} "
+            f"{'wait ms':>7s}  replay  verdict")
     lines = [head]
     for r in records:
         ok = r["fps"] >= 8 and r["lag_ms"] < 100
         settle = "never" if r["settle_ms"] is None else f"{r['settle_ms']:.0f}"
         lines.append(f"{r['explorer']:24s} {r['control']:10s} {r['inputs']:6d} "
                      f"{r['distinct']:6d} {r['fps']:5.1f} {r['lag_ms']:6.0f} {settle:>9s} "
-                     f"{r['cpu_ms']:6.1f}  {'YES' if r['stale_replay'] else 'no':6s}  "
+                     f"{r['cpu_ms']:6.1f} {r['kernel_ms']:9.1f} {r['wait_ms']:7.1f}  "
+                     f"{'YES' if r['stale_replay'] else 'no':6s}  "
                      f"{'ok' if ok else 'UNDER'}")
+    interval = records[0]["update_interval_ms"] if records else float("nan")
+    lines.append(f"(update interval for settle: the rest delay, {interval:.0f} ms)")
     return "\n".join(lines)
 
 

@@ -3,9 +3,13 @@
 One JupyterLab session (started on loopback by `benchmarks/bench_drag.py`, which ``make bench``
 also runs to print the speed figures) opens every chapter with an explorer as a jupytext
 notebook, runs all its cells and drags the explorer's first slider for about two seconds.
-Speed is never asserted here (the machine may be shared); what is asserted is what a reader
-would call broken: no frame at all during a drag, an image that never shows the released
-value, or an image of an older value arriving after the released one (a stale-frame replay).
+Frame rate and lag are never asserted here (the machine may be shared); what is asserted is
+what a reader would call broken: no frame at all during a drag, an image that never shows the
+released value, an image of an older value arriving after the released one (a stale-frame
+replay), or the released value shown later than one update interval after the release. The
+update interval is the live figure's rest delay, `LiveFigure.settle_s` (0.25 s): the time
+after the last change at which it redraws at rest. A kernel that drew a queue of stale values
+first would show the released one later than that.
 """
 
 import importlib.util
@@ -52,3 +56,6 @@ def test_drag_shows_frames_and_settles_on_the_release(drags, chapter):
         f"{chapter}: {r['explorer']}'s image never showed the released value")
     assert not r["stale_replay"], (
         f"{chapter}: an image of an older value came after the released one")
+    assert r["settled_in_time"], (
+        f"{chapter}: the released value was shown {r['settle_ms']:.0f} ms after the release, "
+        f"more than one update interval ({r['update_interval_ms']:.0f} ms)")

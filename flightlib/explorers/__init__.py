@@ -337,8 +337,11 @@ class Explorer:
     def jpeg(self) -> bytes:
         """The figure as JPEG bytes after a `render`: the live widget's draft during a drag.
 
-        Encoding a JPEG (quality 90, no chroma subsampling, so thin coloured lines stay
-        sharp) costs a third of a PNG's CPU time; the frame shown at rest is a PNG.
+        Quality 85 with the colour at half resolution (4:2:0): a figure of thin lines loses
+        only a faint colour fringe at 1:1 (looked at: the dashed coloured curves stay
+        distinct), and against quality 90 at full colour resolution the encoding takes half
+        the time and the image a quarter fewer bytes to send and decode. The frame shown at
+        rest is a PNG.
         """
         return self._encode("jpeg", False)
 
@@ -360,7 +363,7 @@ class Explorer:
         if fmt == "png":
             image.convert("RGB").save(buf, format="png", compress_level=1)
         else:
-            image.save(buf, format="jpeg", quality=90, subsampling=0)
+            image.save(buf, format="jpeg", quality=85, subsampling=2)
         return buf.getvalue()
 
     def timed_update(self, **values) -> float:
@@ -669,6 +672,11 @@ class LiveFigure:
         CPU seconds of each frame (compute, draw and encoding).
     draft_cpu_s : list of float
         The same for the drafts alone (the frames drawn while the sliders move).
+    draft_wall_s : list of float
+        Wall-clock seconds of each draft, from the change to the frame handed to the comm.
+    wait_s : list of float
+        Wall-clock seconds from each draft handed to the comm to the next change, while the
+        sliders move (the round trip through the page: the kernel is free meanwhile).
     """
 
     #: Seconds without a change after which a draft is redrawn in full (the rest delay).
@@ -688,6 +696,9 @@ class LiveFigure:
         self.changes = 0
         self.cpu_s: list[float] = []
         self.draft_cpu_s: list[float] = []
+        self.draft_wall_s: list[float] = []
+        self.wait_s: list[float] = []
+        self._sent_at = None          # perf_counter when the last draft was handed over
         self._scheduled = False      # a redraw is scheduled on the event loop
         self._drew_this_turn = False  # a draft was drawn in this turn of the event loop
         self._settle_timer = None
@@ -710,6 +721,9 @@ class LiveFigure:
         return "; ".join(f"{c.label} = {_shown(merged[c.name])}" for c in self.explorer.controls)
 
     def _changed(self, change) -> None:
+        if self._sent_at is not None and self._draft_shown:
+            self.wait_s.append(time.perf_counter() - self._sent_at)
+            self._sent_at = None
         self.latest = self._values()
         self.changes += 1
         if self._scheduled:
@@ -742,7 +756,7 @@ class LiveFigure:
             self._send(draft=False)
 
     def _send(self, draft: bool) -> None:
-        c0 = time.process_time()
+        c0, w0 = time.process_time(), time.perf_counter()
         values = dict(self.latest)
         explorer = self.explorer
         explorer.drafting = draft
@@ -764,6 +778,8 @@ class LiveFigure:
         self.cpu_s.append(time.process_time() - c0)
         if draft:
             self.draft_cpu_s.append(self.cpu_s[-1])
+            self._sent_at = time.perf_counter()
+            self.draft_wall_s.append(self._sent_at - w0)
 
 
 def all_explorers() -> list[type[Explorer]]:
