@@ -308,7 +308,7 @@ class Explorer:
             shown = [a.get_visible() for a in dynamic]
             for a in dynamic:
                 a.set_visible(False)
-            canvas.draw()
+            self._full_draw()
             backgrounds[key] = canvas.copy_from_bbox(self.figure.bbox)
             while len(backgrounds) > self.background_cache:
                 backgrounds.pop(next(iter(backgrounds)))     # the oldest
@@ -317,12 +317,23 @@ class Explorer:
         else:
             backgrounds[key] = backgrounds.pop(key)          # now the newest
             canvas.restore_region(backgrounds[key])
+        with self._text_from_cache():
+            self._draw_animated(dynamic)
+
+    def _text_from_cache(self):
+        """Context manager: the canvas's renderer draws plain text through the explorer's
+        `_GlyphCache` meanwhile (unless ``glyph_cache`` is False)."""
+        from contextlib import nullcontext
+
         if not self.glyph_cache:
-            self._draw_animated(dynamic)
-            return
+            return nullcontext()
         glyphs = self.__dict__.setdefault("_glyphs", _GlyphCache())
-        with glyphs.installed(canvas.get_renderer()):
-            self._draw_animated(dynamic)
+        return glyphs.installed(self.figure.canvas.get_renderer())
+
+    def _full_draw(self) -> None:
+        """``canvas.draw()``, its plain text from the glyph cache (the same pixels)."""
+        with self._text_from_cache():
+            self.figure.canvas.draw()
 
     def _draw_animated(self, dynamic) -> None:
         for a in dynamic:
@@ -351,7 +362,7 @@ class Explorer:
         from PIL import Image
 
         if as_flag(full, "full"):
-            self.figure.canvas.draw()
+            self._full_draw()
         else:
             self.render()
         buf = io.BytesIO()
