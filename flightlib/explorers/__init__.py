@@ -281,10 +281,21 @@ class Explorer:
         key += [(t.get_text(), t.get_visible()) for t in self.figure.texts if id(t) not in dyn]
         return tuple(key)
 
+    #: How many backgrounds `render` keeps (one per setting of the static parts: an explorer
+    #: whose axis limits step between a few levels finds each level's background again).
+    background_cache = 6
+    #: Whether `render` draws the animated texts from cached glyphs (False: matplotlib's own
+    #: text drawing; the test compares the two).
+    glyph_cache = True
+
     def render(self) -> None:
         """Draw the figure on its Agg canvas (what a redraw costs; used by the benchmarks).
 
-        Blitted when the subclass lists its `animated_artists` and nothing else changed.
+        Blitted when the subclass lists its `animated_artists` and nothing else changed: the
+        background (everything else) is drawn once per setting of the static parts and kept
+        (the last `background_cache` of them), and the animated artists are drawn over it,
+        their text from cached glyph bitmaps (`_GlyphCache`: the same pixels, without
+        FreeType's layout and rasterization at every frame).
         """
         canvas = self.figure.canvas
         dynamic = [a for a in self.animated_artists() if a is not None]
@@ -292,17 +303,39 @@ class Explorer:
             canvas.draw()
             return
         key = self._static_key(dynamic)
-        if getattr(self, "_background", None) is None or key != self._background_key:
+        backgrounds = self.__dict__.setdefault("_backgrounds", {})
+        if key not in backgrounds:
             shown = [a.get_visible() for a in dynamic]
             for a in dynamic:
                 a.set_visible(False)
-            canvas.draw()
-            self._background = canvas.copy_from_bbox(self.figure.bbox)
-            self._background_key = key
+            self._full_draw()
+            backgrounds[key] = canvas.copy_from_bbox(self.figure.bbox)
+            while len(backgrounds) > self.background_cache:
+                backgrounds.pop(next(iter(backgrounds)))     # the oldest
             for a, v in zip(dynamic, shown, strict=True):
                 a.set_visible(v)
         else:
-            canvas.restore_region(self._background)
+            backgrounds[key] = backgrounds.pop(key)          # now the newest
+            canvas.restore_region(backgrounds[key])
+        with self._text_from_cache():
+            self._draw_animated(dynamic)
+
+    def _text_from_cache(self):
+        """Context manager: the canvas's renderer draws plain text through the explorer's
+        `_GlyphCache` meanwhile (unless ``glyph_cache`` is False)."""
+        from contextlib import nullcontext
+
+        if not self.glyph_cache:
+            return nullcontext()
+        glyphs = self.__dict__.setdefault("_glyphs", _GlyphCache())
+        return glyphs.installed(self.figure.canvas.get_renderer())
+
+    def _full_draw(self) -> None:
+        """``canvas.draw()``, its plain text from the glyph cache (the same pixels)."""
+        with self._text_from_cache():
+            self.figure.canvas.draw()
+
+    def _draw_animated(self, dynamic) -> None:
         for a in dynamic:
             if a.get_visible():
                 (a.axes or self.figure).draw_artist(a)
@@ -315,8 +348,11 @@ class Explorer:
     def jpeg(self) -> bytes:
         """The figure as JPEG bytes after a `render`: the live widget's draft during a drag.
 
-        Encoding a JPEG (quality 90, no chroma subsampling, so thin coloured lines stay
-        sharp) costs a third of a PNG's CPU time; the frame shown at rest is a PNG.
+        Quality 85 with the colour at half resolution (4:2:0): a figure of thin lines loses
+        only a faint colour fringe at 1:1 (looked at: the dashed coloured curves stay
+        distinct), and against quality 90 at full colour resolution the encoding takes half
+        the time and the image a quarter fewer bytes to send and decode. The frame shown at
+        rest is a PNG.
         """
         return self._encode("jpeg", False)
 
@@ -326,15 +362,19 @@ class Explorer:
         from PIL import Image
 
         if as_flag(full, "full"):
-            self.figure.canvas.draw()
+            self._full_draw()
         else:
             self.render()
         buf = io.BytesIO()
-        rgb = Image.fromarray(np.asarray(self.figure.canvas.buffer_rgba())[..., :3])
+        # the canvas's RGBA buffer read in place as RGBX (no copy; the JPEG encoder takes
+        # RGBX as it is, which halves a draft's encoding time), alpha dropped
+        canvas = self.figure.canvas
+        image = Image.frombuffer("RGBX", canvas.get_width_height(), canvas.buffer_rgba(),
+                                 "raw", "RGBX", 0, 1)
         if fmt == "png":
-            rgb.save(buf, format="png", compress_level=1)
+            image.convert("RGB").save(buf, format="png", compress_level=1)
         else:
-            rgb.save(buf, format="jpeg", quality=90, subsampling=0)
+            image.save(buf, format="jpeg", quality=85, subsampling=2)
         return buf.getvalue()
 
     def timed_update(self, **values) -> float:
@@ -359,12 +399,12 @@ class Explorer:
 
         The sliders send their value continuously while dragged. The figure is one
         ``ipywidgets.Image`` whose PNG is replaced in place (the output area never grows or
-        flickers), driven by `LiveFigure`: a change only records the newest values and
-        schedules one redraw on the kernel's event loop if none is pending, so a redraw always
+        flickers), driven by `LiveFigure`: a change is drawn at once, and the page, which keeps
+        one update in flight, sends its newest value when the frame is out, so a redraw always
         draws the newest values and stale ones are dropped. While the sliders move the redraw
-        is a draft (blitted, and coarser where the explorer's ``draft`` grid says so); once
-        they rest for `LiveFigure.settle_s` the same values are drawn again in full, which is
-        the figure the static `sweep` shows.
+        is a draft (blitted, and cheaper where the explorer's ``compute``/``draw`` look at
+        ``drafting``); once they rest for `LiveFigure.settle_s` the same values are drawn again
+        in full, which is the figure the static `sweep` shows.
         """
         import ipywidgets as w
 
@@ -432,6 +472,85 @@ class Explorer:
         description = alt.strip() if alt is not None else _figure_description(self.figure)
         settings = [f"{control.label} = {shown(v)}" for v in frames]
         return HTML(_accessible_animation(html, description, control.label, settings))
+
+
+_IDENTITY_16_16 = np.array([[0x10000, 0], [0, 0x10000]])   # FreeType's 16.16 unit matrix
+
+
+class _GlyphCache:
+    """Agg text drawing with the glyph layouts and bitmaps kept between frames.
+
+    Matplotlib's Agg renderer lays a string out with FreeType and renders every glyph at
+    every draw; for the readouts of an explorer, redrawn at every frame of a drag, that is
+    most of a blitted redraw. This draws the same glyphs the same way
+    (``RendererAgg._draw_text_glyphs_and_boxes``): each glyph is rendered at its position in
+    1/64 pixel, and a glyph moved by whole pixels has the same bitmap moved by as many
+    pixels, so the bitmap is kept per glyph, size and sub-pixel offset, and the layout per
+    string and font. Mathtext, rotated, non-antialiased text or text with font features or
+    a language falls back to the renderer's own ``draw_text``.
+    """
+
+    #: entries kept before a cache is emptied (a glyph bitmap is a few hundred bytes)
+    limit = 20000
+
+    def __init__(self):
+        self.layouts: dict = {}
+        self.bitmaps: dict = {}
+
+    def installed(self, renderer):
+        """Context manager: ``renderer.draw_text`` goes through this cache meanwhile."""
+        from contextlib import contextmanager
+
+        @contextmanager
+        def patch():
+            renderer.draw_text = lambda *args, **kwargs: self.draw_text(renderer, *args,
+                                                                        **kwargs)
+            try:
+                yield
+            finally:
+                del renderer.draw_text
+
+        return patch()
+
+    def draw_text(self, renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
+        from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag
+        from matplotlib.ft2font import RenderMode
+
+        plain = (not ismath and angle == 0 and gc.get_antialiased()
+                 and (mtext is None or (not mtext.get_fontfeatures()
+                                        and not mtext.get_language())))
+        if not plain:
+            return RendererAgg.draw_text(renderer, gc, x, y, s, prop, angle, ismath, mtext)
+        if len(self.bitmaps) > self.limit or len(self.layouts) > self.limit:
+            self.layouts.clear()
+            self.bitmaps.clear()
+        size = prop.get_size_in_points()
+        flags = get_hinting_flag()
+        lkey = (s, hash(prop), size, renderer.dpi, flags)
+        items = self.layouts.get(lkey)
+        if items is None:
+            font = renderer._prepare_font(prop)
+            items = [(item.ft_object, item.glyph_index, item.x, item.y)
+                     for item in font._layout(s, flags=flags)]
+            self.layouts[lkey] = items
+        height = renderer.height
+        draw = renderer._renderer.draw_text_image
+        for font, glyph, dx, dy in items:
+            # the pen position in 26.6 fixed point, as _draw_text_glyphs_and_boxes sets it
+            px, py = round(0x40 * (x + dx)), round(0x40 * (height - y + dy))
+            bkey = (id(font), glyph, size, renderer.dpi, flags, px & 0x3F, py & 0x3F)
+            hit = self.bitmaps.get(bkey)
+            if hit is None:
+                font.set_size(size, renderer.dpi)
+                font._set_transform(_IDENTITY_16_16, [px & 0x3F, py & 0x3F])
+                bitmap = font._render_glyph(glyph, flags, RenderMode.NORMAL)
+                hit = (bitmap.buffer.copy(), bitmap.left, bitmap.top, font)
+                self.bitmaps[bkey] = hit    # font kept alive with it, so its id stays unique
+            buffer, left, top, _ = hit
+            # draw_text_image's y is downwards & the bitmap bottom side
+            draw(buffer, left + (px >> 6), int(height) - (top + (py >> 6)) + buffer.shape[0],
+                 0, gc)
+        return None
 
 
 def _plain(text: str) -> str:
@@ -519,21 +638,27 @@ def _shown(value) -> str:
 class LiveFigure:
     """The figure of a live explorer, redrawn as its sliders move, never behind them.
 
-    ipykernel handles the comm messages of the sliders one after another on its shell
-    channel. A slider observer that drew at once would draw every value the browser sent,
-    in order, however late; this one only records the newest values and, if no redraw is
-    pending, schedules one on the kernel's event loop (``call_soon``). Values that arrive
-    before that redraw runs replace each other, so the redraw draws the newest and the
-    stale ones are never drawn. (The browser side, ipywidgets' ``WidgetModel``, keeps at
-    most one update of a slider in flight until the kernel reports idle, and sends the
-    newest value then; so while a redraw runs, at most the newest value waits.)
+    The page keeps the kernel fed with the newest value only: ipywidgets' ``WidgetModel``
+    keeps at most one update of a slider in flight, and sends the next one (the newest value,
+    older ones merged away) only when the kernel reports idle after handling it. The kernel
+    reports idle only when the comm handler returns, so a change is drawn at once, inside the
+    handler: while a frame is drawn the newest value waits in the page, where newer values
+    replace it, rather than in the kernel's queue, where it would go stale. The next frame
+    therefore always shows the newest value the page had when the kernel became free, with no
+    fixed delay and no queue of old frames.
 
-    A redraw during a drag is a draft: ``explorer.drafting`` is True (an explorer may then
-    compute on a coarser grid), the figure is blitted (`Explorer.render`) and sent as a JPEG
-    (`Explorer.jpeg`: a third of a PNG's encoding time). When no change has come for
-    `settle_s` seconds, the same values are drawn again in full, with a full
-    ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at those values.
-    Outside an event loop (a plain script, the tests) every change is drawn in full at once.
+    Changes that arrive in one turn of the kernel's event loop (several sliders set by code in
+    a cell, or messages that queued while a frame was drawn) are coalesced: the first is
+    drawn at once, the rest only record the newest values and schedule one redraw on the
+    event loop (``call_soon``), which draws the newest; stale ones are never drawn.
+
+    A redraw while the sliders move is a draft: ``explorer.drafting`` is True (an explorer
+    may then compute on a coarser grid or leave out a readout), the figure is blitted
+    (`Explorer.render`) and sent as a JPEG (`Explorer.jpeg`: a third of a PNG's encoding
+    time). When no change has come for `settle_s` seconds, the same values are drawn again in
+    full, with a full ``canvas.draw()``: the pixels of the static `Explorer.sweep` frame at
+    those values. Outside an event loop (a plain script, the tests) every change is drawn in
+    full at once.
 
     Parameters
     ----------
@@ -556,9 +681,16 @@ class LiveFigure:
         Slider changes received so far.
     cpu_s : list of float
         CPU seconds of each frame (compute, draw and encoding).
+    draft_cpu_s : list of float
+        The same for the drafts alone (the frames drawn while the sliders move).
+    draft_wall_s : list of float
+        Wall-clock seconds of each draft, from the change to the frame handed to the comm.
+    wait_s : list of float
+        Wall-clock seconds from each draft handed to the comm to the next change, while the
+        sliders move (the round trip through the page: the kernel is free meanwhile).
     """
 
-    #: Seconds without a change after which a draft is redrawn in full.
+    #: Seconds without a change after which a draft is redrawn in full (the rest delay).
     settle_s = 0.25
 
     def __init__(self, explorer: Explorer, sliders: dict):
@@ -574,7 +706,13 @@ class LiveFigure:
         self.frames = 0
         self.changes = 0
         self.cpu_s: list[float] = []
-        self._scheduled = False
+        self.draft_cpu_s: list[float] = []
+        self.draft_wall_s: list[float] = []
+        self.wait_s: list[float] = []
+        self._sent_at = None          # perf_counter when the last draft was handed over
+        self._scheduled = False      # a redraw is scheduled on the event loop
+        self._drew_this_turn = False  # a draft was drawn in this turn of the event loop
+        self._settle_timer = None
         self._draft_shown = False
         self.latest = self._values()
         width, height = explorer.figure.canvas.get_width_height()
@@ -594,6 +732,9 @@ class LiveFigure:
         return "; ".join(f"{c.label} = {_shown(merged[c.name])}" for c in self.explorer.controls)
 
     def _changed(self, change) -> None:
+        if self._sent_at is not None and self._draft_shown:
+            self.wait_s.append(time.perf_counter() - self._sent_at)
+            self._sent_at = None
         self.latest = self._values()
         self.changes += 1
         if self._scheduled:
@@ -602,20 +743,31 @@ class LiveFigure:
         if loop is None:
             self._send(draft=False)
             return
-        self._scheduled = True
-        loop.call_soon(self._redraw, loop)
+        if self._drew_this_turn:     # a burst: one more redraw, of the newest values
+            self._scheduled = True
+            loop.call_soon(self._redraw, loop)
+            return
+        self._redraw(loop)           # at once: the kernel stays busy until the frame is out
+
+    def _new_turn(self) -> None:
+        self._drew_this_turn = False
 
     def _redraw(self, loop) -> None:
         self._scheduled = False
         self._send(draft=True)
-        loop.call_later(self.settle_s, self._settle, self.changes)
+        self._drew_this_turn = True
+        loop.call_soon(self._new_turn)
+        if self._settle_timer is not None:
+            self._settle_timer.cancel()
+        self._settle_timer = loop.call_later(self.settle_s, self._settle)
 
-    def _settle(self, changes: int) -> None:
-        if changes == self.changes and not self._scheduled and self._draft_shown:
+    def _settle(self) -> None:
+        self._settle_timer = None
+        if not self._scheduled and self._draft_shown:
             self._send(draft=False)
 
     def _send(self, draft: bool) -> None:
-        c0 = time.process_time()
+        c0, w0 = time.process_time(), time.perf_counter()
         values = dict(self.latest)
         explorer = self.explorer
         explorer.drafting = draft
@@ -635,6 +787,10 @@ class LiveFigure:
         self._draft_shown = draft
         self.frames += 1
         self.cpu_s.append(time.process_time() - c0)
+        if draft:
+            self.draft_cpu_s.append(self.cpu_s[-1])
+            self._sent_at = time.perf_counter()
+            self.draft_wall_s.append(self._sent_at - w0)
 
 
 def all_explorers() -> list[type[Explorer]]:
