@@ -13,16 +13,19 @@ image, see `LiveFigure`). From these, per explorer:
 * frames per second: distinct frames / drag duration;
 * lag: for each of those frames, the time from the input event at which the slider took the
   value the frame shows to the frame's load; the median is printed;
-* settle: from the release to the first image that shows the released value, against one
-  update interval, here the live figure's rest delay `LiveFigure.settle_s` (0.25 s: the time
-  after the last change at which it draws the rest frame), and whether any image showing
-  another value came after it (a stale frame replayed);
+* settle: from the release to the first image that shows the released value, in ms and in
+  updates: how many images of older values arrived after the last input and before it (one
+  update: the frame already in flight, since the page keeps one update in flight and the
+  kernel draws each value it receives at once; a kernel that worked through a queue of stale
+  values would show several), and whether any image showing another value came after it (a
+  stale frame replayed);
 * kernel figures per draft, read from the explorer's `LiveFigure` afterwards: CPU seconds
   (compute, draw, JPEG), wall-clock seconds, and the wait from one draft handed to the comm
   to the next value's arrival (the round trip through the server and the page).
 
 ``main()`` prints the table (``make bench``); ``tests/test_lab_drag.py`` runs the same
-session and asserts only that each explorer showed a frame and settled on the released value.
+session and asserts only that each explorer showed a frame and settled on the released value
+within one update, with no stale frame after it (counts of frames, never a time).
 """
 
 from __future__ import annotations
@@ -182,13 +185,15 @@ def analyse(probe: dict, kind: str, index: int, kernel: dict | None = None) -> d
         if start is not None:
             lags.append(t - start)
     released = inputs[-1][1] if inputs else None
-    settle, stale = None, False
+    settle, stale, before_release = None, False, 0
     if released is not None:
         after = [(t, v) for t, v in frames if t >= inputs[-1][0]]
         for t, v in after:
             if settle is None and _matches(v, released, kind):
                 settle = t - t_up
-            elif settle is not None and not _matches(v, released, kind):
+            elif settle is None:
+                before_release += 1     # frames of older values still arriving
+            elif not _matches(v, released, kind):
                 stale = True
     last_ok = bool(frames) and released is not None and _matches(frames[-1][1], released, kind)
     duration = (t_up - t0) / 1e3 if t_up and t0 else float("nan")
@@ -198,7 +203,10 @@ def analyse(probe: dict, kind: str, index: int, kernel: dict | None = None) -> d
         "lag_ms": statistics.median(lags) if lags else float("nan"),
         "settle_ms": settle, "stale_replay": stale, "last_shows_release": last_ok,
         "update_interval_ms": 1e3 * LiveFigure.settle_s,
-        "settled_in_time": settle is not None and settle <= 1e3 * LiveFigure.settle_s,
+        # within one update: at most the one frame already in flight at the last input (the
+        # page keeps one update in flight) comes before the frame of the released value
+        "frames_before_release": before_release,
+        "settled_in_time": settle is not None and before_release <= 1,
         "cpu_ms": median_ms("draft_cpu_s"), "kernel_ms": median_ms("draft_wall_s"),
         "wait_ms": median_ms("wait_s"),
     }
@@ -341,22 +349,23 @@ def table(records: list[dict]) -> str:
     the kernel (its ``CPU ms`` and the waits for the CPU on a shared machine); ``wait ms``:
     from a draft handed to the comm to the next value's arrival (the round trip through the
     server and the page, when the kernel is free); ``settle ms``: from the release to the
-    first image of the released value, against the update interval (the rest delay
-    `LiveFigure.settle_s`)."""
+    first image of the released value; ``late``: images of older values that came between
+    the last input and it (at most one, the frame in flight, is within one update)."""
     head = (f"{'explorer':24s} {'slider':10s} {'inputs':>6s} {'frames':>6s} {'fps':>5s} "
             f"{'lag ms':>6s} {'settle ms':>9s} {'CPU ms':>6s} {'kernel ms':>9s} "
-            f"{'wait ms':>7s}  replay  verdict")
+            f"{'wait ms':>7s} {'late':>4s}  replay  verdict")
     lines = [head]
     for r in records:
         ok = r["fps"] >= 8 and r["lag_ms"] < 100
         settle = "never" if r["settle_ms"] is None else f"{r['settle_ms']:.0f}"
         lines.append(f"{r['explorer']:24s} {r['control']:10s} {r['inputs']:6d} "
                      f"{r['distinct']:6d} {r['fps']:5.1f} {r['lag_ms']:6.0f} {settle:>9s} "
-                     f"{r['cpu_ms']:6.1f} {r['kernel_ms']:9.1f} {r['wait_ms']:7.1f}  "
+                     f"{r['cpu_ms']:6.1f} {r['kernel_ms']:9.1f} {r['wait_ms']:7.1f} "
+                     f"{r['frames_before_release']:4d}  "
                      f"{'YES' if r['stale_replay'] else 'no':6s}  "
                      f"{'ok' if ok else 'UNDER'}")
     interval = records[0]["update_interval_ms"] if records else float("nan")
-    lines.append(f"(update interval for settle: the rest delay, {interval:.0f} ms)")
+    lines.append(f"(the rest frame, a PNG, follows {interval:.0f} ms after the last change)")
     return "\n".join(lines)
 
 

@@ -6,10 +6,11 @@ notebook, runs all its cells and drags the explorer's first slider for about two
 Frame rate and lag are never asserted here (the machine may be shared); what is asserted is
 what a reader would call broken: no frame at all during a drag, an image that never shows the
 released value, an image of an older value arriving after the released one (a stale-frame
-replay), or the released value shown later than one update interval after the release. The
-update interval is the live figure's rest delay, `LiveFigure.settle_s` (0.25 s): the time
-after the last change at which it redraws at rest. A kernel that drew a queue of stale values
-first would show the released one later than that.
+replay), or the released value shown later than one update after the last input: at most
+one image of an older value (the frame already in flight, since the page keeps one update in
+flight and the kernel draws each value it receives at once) may come before it. A kernel that
+worked through a queue of stale values first would show several. The bound is a count of
+frames, not a time, so a loaded machine slows the drag without failing it.
 """
 
 import importlib.util
@@ -57,5 +58,5 @@ def test_drag_shows_frames_and_settles_on_the_release(drags, chapter):
     assert not r["stale_replay"], (
         f"{chapter}: an image of an older value came after the released one")
     assert r["settled_in_time"], (
-        f"{chapter}: the released value was shown {r['settle_ms']:.0f} ms after the release, "
-        f"more than one update interval ({r['update_interval_ms']:.0f} ms)")
+        f"{chapter}: {r['frames_before_release']} images of older values came after the last "
+        f"input, before the released value's ({r['settle_ms']:.0f} ms after the release)")

@@ -493,9 +493,23 @@ class _GlyphCache:
     #: entries kept before a cache is emptied (a glyph bitmap is a few hundred bytes)
     limit = 20000
 
+    @staticmethod
+    def _supported() -> bool:
+        """Whether this matplotlib has the private Agg and FT2Font methods the cache copies
+        (checked for the pinned release); without them every text goes to ``draw_text``."""
+        try:
+            from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag  # noqa: F401
+            from matplotlib.ft2font import FT2Font, RenderMode  # noqa: F401
+        except ImportError:
+            return False
+        return (all(hasattr(FT2Font, name) for name in ("_layout", "_set_transform",
+                                                       "_render_glyph"))
+                and hasattr(RendererAgg, "_prepare_font"))
+
     def __init__(self):
         self.layouts: dict = {}
         self.bitmaps: dict = {}
+        self.supported = self._supported()
 
     def installed(self, renderer):
         """Context manager: ``renderer.draw_text`` goes through this cache meanwhile."""
@@ -513,14 +527,16 @@ class _GlyphCache:
         return patch()
 
     def draw_text(self, renderer, gc, x, y, s, prop, angle, ismath=False, mtext=None):
-        from matplotlib.backends.backend_agg import RendererAgg, get_hinting_flag
-        from matplotlib.ft2font import RenderMode
+        from matplotlib.backends.backend_agg import RendererAgg
 
         plain = (not ismath and angle == 0 and gc.get_antialiased()
                  and (mtext is None or (not mtext.get_fontfeatures()
                                         and not mtext.get_language())))
-        if not plain:
+        if not (plain and self.supported):
             return RendererAgg.draw_text(renderer, gc, x, y, s, prop, angle, ismath, mtext)
+        from matplotlib.backends.backend_agg import get_hinting_flag
+        from matplotlib.ft2font import RenderMode
+
         if len(self.bitmaps) > self.limit or len(self.layouts) > self.limit:
             self.layouts.clear()
             self.bitmaps.clear()
