@@ -34,13 +34,22 @@ def chapter_seconds(path: Path) -> float:
     """Seconds to execute a MyST chapter in a fresh kernel, kernel start included.
 
     The chapter runs through the book's own tooling (``book.tooling.execute``), the same
-    conversion and kernel the Makefile uses.
+    conversion and kernel the Makefile uses, and with the book's kernel environment: without
+    ``MPLBACKEND`` (``make bench`` sets Agg for its own process; a kernel that inherited it
+    would display no figure, and its chapter would be timed without drawing them).
     """
+    import os
+
     from book import tooling
 
-    t0 = time.perf_counter()
-    tooling.execute(Path(path).resolve())
-    return time.perf_counter() - t0
+    saved = os.environ.pop("MPLBACKEND", None)
+    try:
+        t0 = time.perf_counter()
+        tooling.execute(Path(path).resolve())
+        return time.perf_counter() - t0
+    finally:
+        if saved is not None:
+            os.environ["MPLBACKEND"] = saved
 
 
 @dataclass(frozen=True)
