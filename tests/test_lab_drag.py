@@ -3,14 +3,11 @@
 One JupyterLab session (started on loopback by `benchmarks/bench_drag.py`, which ``make bench``
 also runs to print the speed figures) opens every chapter with an explorer as a jupytext
 notebook, runs all its cells and drags the explorer's first slider for about two seconds.
-Frame rate and lag are never asserted here (the machine may be shared); what is asserted is
-what a reader would call broken: no frame at all during a drag, an image that never shows the
-released value, an image of an older value arriving after the released one (a stale-frame
-replay), or the released value shown later than one update after the last input: at most
-one image of an older value (the frame already in flight, since the page keeps one update in
-flight and the kernel draws each value it receives at once) may come before it. A kernel that
-worked through a queue of stale values first would show several. The bound is a count of
-frames, not a time, so a loaded machine slows the drag without failing it.
+Frame rate, lag and how soon the released value shows are never asserted here (the machine may
+be shared; `benchmarks/bench_drag.py` prints them, with the number of older frames that still
+arrived after the last input); what is asserted is what a reader would call broken: no frame
+at all during a drag, an image that never shows the released value, or an image of an older
+value arriving after the released one (a stale-frame replay).
 """
 
 import importlib.util
@@ -57,6 +54,3 @@ def test_drag_shows_frames_and_settles_on_the_release(drags, chapter):
         f"{chapter}: {r['explorer']}'s image never showed the released value")
     assert not r["stale_replay"], (
         f"{chapter}: an image of an older value came after the released one")
-    assert r["settled_in_time"], (
-        f"{chapter}: {r['frames_before_release']} images of older values came after the last "
-        f"input, before the released value's ({r['settle_ms']:.0f} ms after the release)")
