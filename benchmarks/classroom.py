@@ -50,7 +50,6 @@ import secrets
 import shutil
 import signal
 import socket
-import struct
 import subprocess
 import sys
 import threading
@@ -76,19 +75,14 @@ def _free_port() -> int:
 
 def websocket_message(frame: str | bytes) -> dict:
     """A Jupyter message from one frame of the kernel's websocket (the server's default
-    protocol). A message without buffers is a text frame of JSON; one with buffers (an
-    ipywidgets Image's bytes, say) is a binary frame: the count n of parts and n offsets, as
-    big-endian 32-bit integers, then the parts, the JSON message first (jupyter_server's
-    ``serialize_binary_message``)."""
+    protocol): a message without buffers is a text frame of JSON; one with buffers (an
+    ipywidgets Image's bytes, say) is a binary frame, decoded by jupyter_server's own
+    ``deserialize_binary_message``."""
     if isinstance(frame, str):
         return json.loads(frame)
-    (n,) = struct.unpack_from("!I", frame, 0)
-    offsets = struct.unpack_from(f"!{n}I", frame, 4)
-    end = offsets[1] if n > 1 else len(frame)
-    msg = json.loads(frame[offsets[0]:end].decode("utf-8"))
-    ends = [*offsets[2:], len(frame)]
-    msg["buffers"] = [frame[a:b] for a, b in zip(offsets[1:], ends, strict=True)]
-    return msg
+    from jupyter_server.services.kernels.connection.base import deserialize_binary_message
+
+    return deserialize_binary_message(frame)
 
 
 @dataclass

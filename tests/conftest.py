@@ -9,8 +9,7 @@ The built book's fixtures for the browser tests live here too: ``site`` serves
 ``build/_build/html`` on loopback, ``browser`` is one headless Chromium for the session, and
 ``book_page(doc)`` opens a page of the book once per session and hands the same loaded page to
 every test that reads it (axe, the MathML count, typesetting and images, the launch links), so a
-heavy chapter is loaded and typeset once rather than once per test. ``fresh_page(doc)`` opens a
-new one, for a test that must see the page as it first loads.
+heavy chapter is loaded and typeset once rather than once per test.
 
 Hypothesis runs derandomized (the same examples on every run and machine) so that CI is
 deterministic; its example database is kept out of the repository.
@@ -137,18 +136,4 @@ def book_page(site, browser):
 
     yield get
     for page, _ in pages.values():
-        page.close()
-
-
-@pytest.fixture
-def fresh_page(site, browser):
-    """``fresh_page(doc)``: a new page of ``doc``, closed after the test."""
-    opened = []
-
-    def get(doc: str):
-        opened.append(open_page(browser, f"{site}/{doc}.html"))
-        return opened[-1]
-
-    yield get
-    for page, _ in opened:
         page.close()

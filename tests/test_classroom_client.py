@@ -2,8 +2,9 @@
 
 `benchmarks/classroom.py` drives each student's kernel over the Jupyter server's websocket. A
 message that carries binary buffers (an explorer's ``ipywidgets.Image`` frame, sent when the
-chapter displays its widget) arrives as a binary frame, not as JSON text; the client's decoder
-is checked here against the server's own encoder.
+chapter displays its widget) arrives as a binary frame, not as JSON text; the client must tell
+the two apart and hand binary frames to jupyter_server's decoder, checked here with frames made
+by the server's own encoder.
 """
 
 import importlib.util
