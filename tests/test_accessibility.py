@@ -5,7 +5,8 @@ table of contents is served and opened once (conftest's ``book_page``, the page 
 test reads), and
 axe-core (shipped inside the pinned ``axe-playwright-python`` package, nothing downloaded)
 checks it against the WCAG 2.0 and 2.1 level A and AA rules: no violation of impact
-"serious" or "critical" is allowed. The results of every page are written to
+"serious" or "critical" is allowed. Colour contrast is checked on one element of each style
+among code tokens and equation glyphs (see ``MARK_CONTRAST_TWINS``), on every other element. The results of every page are written to
 ``build/accessibility/``. Further tests: every figure of every chapter has a text alternative
 that says something (not empty, not a file name: myst-nb falls back to the file name when a
 cell sets no ``mystnb: image: alt:``); every equation carries MathJax's assistive MathML, the
@@ -34,11 +35,50 @@ CHAPTERS = [d for d in PAGES if d.startswith("chapters/")]
 FILE_NAME = re.compile(r"^\S*\.(png|jpe?g|gif|svg|webp)$", re.IGNORECASE)
 
 
+#: Marks the twins of highlighted code tokens and typeset equations for the colour-contrast
+#: rule. A chapter page has some 27 000 such elements (pygments' token spans, MathJax's glyph
+#: boxes) in about 200 distinct styles, and checking each one took three quarters of axe's
+#: time. WCAG's contrast ratio depends only on the text's colour, its background, its size and
+#: weight (large text has a lower threshold), and on what fades it (opacity, text shadow); an
+#: element whose key of exactly these, and tag, was seen before on the page is marked, and
+#: axe checks one element of each key. Every other element of the page, and every other rule
+#: on every element, is checked as before. ``test_contrast_sample_still_sees_one_bad_token``
+#: shows that a single badly coloured token among its twins is still found.
+MARK_CONTRAST_TWINS = """() => {
+  const key = (el) => {
+    const s = getComputedStyle(el);
+    let background = 'none', opacity = 1;
+    for (let e = el; e; e = e.parentElement) {
+      const t = getComputedStyle(e);
+      opacity *= parseFloat(t.opacity);
+      if (background === 'none' && t.backgroundImage !== 'none') background = t.backgroundImage;
+      if (background === 'none' && t.backgroundColor !== 'rgba(0, 0, 0, 0)')
+        background = t.backgroundColor;
+    }
+    return [el.tagName, s.color, background, s.fontSize, s.fontWeight, opacity,
+            s.textShadow].join('|');
+  };
+  const seen = new Set();
+  let twins = 0;
+  for (const el of document.querySelectorAll(
+      'div.highlight *, mjx-container, mjx-container *')) {
+    const k = key(el);
+    if (seen.has(k)) { el.setAttribute('data-contrast-twin', ''); twins++; } else seen.add(k);
+  }
+  return [seen.size, twins];
+}"""
+
+
 def _axe(page) -> dict:
     from axe_playwright_python.sync_playwright import Axe
 
+    axe = Axe()
+    page.evaluate(axe.axe_script)
+    page.evaluate(MARK_CONTRAST_TWINS)
+    page.evaluate("axe.configure({rules: [{id: 'color-contrast', "
+                  "selector: '*:not([data-contrast-twin])'}]})")
     options = {"runOnly": {"type": "tag", "values": WCAG_TAGS}, "resultTypes": ["violations"]}
-    return Axe().run(page, options=options).response
+    return page.evaluate("options => axe.run(document, options)", options)
 
 
 @pytest.mark.axe
@@ -109,3 +149,25 @@ def test_sweep_alternative_follows_the_frame(book_page):
     target = move_sweep(page, 0)
     assert f"frame {target + 1} of {frames}" in image.get_attribute("alt")
     assert slider.get_attribute("aria-valuetext") != ""
+
+
+def test_contrast_sample_still_sees_one_bad_token(browser):
+    """One pale token among 400 token spans of one style in a code block, and one pale
+    equation: the sampled colour-contrast rule reports both, and nothing else."""
+    tokens = '<span class="n">value</span> <span class="o">=</span>\n' * 100
+    page = browser.new_page()
+    try:
+        page.set_content(f"""<!doctype html><html lang="en"><head><title>t</title></head>
+            <body style="background:#fff"><main><div class="highlight"><pre>{tokens}
+            <span class="n" id="pale" style="color:#d0d0d0">pale_name</span>\n{tokens}</pre>
+            </div><p>text <mjx-container id="math" style="color:#d0d0d0">pale maths
+            </mjx-container></p></main></body></html>""")
+        response = _axe(page)
+        twins = page.evaluate("document.querySelectorAll('[data-contrast-twin]').length")
+    finally:
+        page.close()
+    # the 400 token spans share one style (the page has no pygments stylesheet): 399 twins
+    assert twins == 399, f"{twins} elements marked as twins, expected 399"
+    flagged = [node["target"] for v in response["violations"] if v["id"] == "color-contrast"
+               for node in v["nodes"]]
+    assert sorted(flagged) == [["#math"], ["#pale"]], flagged
