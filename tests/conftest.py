@@ -17,7 +17,9 @@ deterministic; its example database is kept out of the repository.
 
 import functools
 import http.server
+import importlib.util
 import os
+import sys
 import threading
 from pathlib import Path
 
@@ -42,6 +44,17 @@ CHROMIUM = tooling.chromium() or "/usr/bin/chromium"
 #: How long a page may take to load and typeset: a long chapter on a loaded two-core machine
 #: took over 30 s.
 PAGE_TIMEOUT_MS = 180_000
+
+def load_benchmark(name: str):
+    """The script ``benchmarks/<name>.py`` as a module (benchmarks/ is a folder of scripts,
+    not a package). It is registered in ``sys.modules`` while it loads, as dataclasses need."""
+    spec = importlib.util.spec_from_file_location(f"benchmarks_{name}",
+                                                  ROOT / "benchmarks" / f"{name}.py")
+    module = importlib.util.module_from_spec(spec)
+    sys.modules[spec.name] = module
+    spec.loader.exec_module(module)
+    return module
+
 
 def pytest_collection_modifyitems(items):
     """Run the axe tests after every other test (a stable sort keeps the rest in order).

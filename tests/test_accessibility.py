@@ -2,15 +2,15 @@
 
 Run after ``make book`` (``make a11y``, and ``make test``'s browser stage). Each page of the
 table of contents is served and opened once (conftest's ``book_page``, the page the browser
-test reads), and
-axe-core (shipped inside the pinned ``axe-playwright-python`` package, nothing downloaded)
-checks it against the WCAG 2.0 and 2.1 level A and AA rules: no violation of impact
-"serious" or "critical" is allowed. Colour contrast is checked on one element of each style
-among code tokens and equation glyphs (see ``MARK_CONTRAST_TWINS``), on every other element. The results of every page are written to
-``build/accessibility/``. Further tests: every figure of every chapter has a text alternative
-that says something (not empty, not a file name: myst-nb falls back to the file name when a
-cell sets no ``mystnb: image: alt:``); every equation carries MathJax's assistive MathML, the
-copy screen readers read; the static sweeps' alternative text follows the frame shown.
+test reads), and axe-core (shipped inside the pinned ``axe-playwright-python`` package,
+nothing downloaded) checks it against the WCAG 2.0 and 2.1 level A and AA rules: no violation
+of impact "serious" or "critical" is allowed. Colour contrast is checked on one element of
+each style among code tokens and equation glyphs (see ``MARK_CONTRAST_TWINS``) and on every
+other element. The results of every page are written to ``build/accessibility/``. Further
+tests: every figure of every chapter has a text alternative that says something (not empty,
+not a file name: myst-nb falls back to the file name when a cell sets no
+``mystnb: image: alt:``); every equation carries MathJax's assistive MathML, the copy screen
+readers read; the static sweeps' alternative text follows the frame shown.
 """
 
 from __future__ import annotations

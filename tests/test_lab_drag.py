@@ -10,26 +10,18 @@ at all during a drag, an image that never shows the released value, or an image 
 value arriving after the released one (a stale-frame replay).
 """
 
-import importlib.util
 from pathlib import Path
 
 import pytest
 
-ROOT = Path(__file__).resolve().parent.parent
+from tests.conftest import load_benchmark
+
 pytestmark = [pytest.mark.lab, pytest.mark.server]
-
-
-def _bench_drag():
-    spec = importlib.util.spec_from_file_location("bench_drag",
-                                                  ROOT / "benchmarks" / "bench_drag.py")
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.fixture(scope="module")
 def drags():
-    bench = _bench_drag()
+    bench = load_benchmark("bench_drag")
     if not Path(bench.CHROMIUM).exists():
         pytest.fail("chromium is not installed (.ci/run installs Debian's chromium package)")
     records = bench.run_session(log=lambda line: None)
@@ -37,7 +29,7 @@ def drags():
     return {r["chapter"]: r for r in records}
 
 
-CHAPTERS = [path.stem for path, _ in _bench_drag().chapters_with_explorers()]
+CHAPTERS = [path.stem for path, _ in load_benchmark("bench_drag").chapters_with_explorers()]
 
 
 def test_every_explorer_chapter_is_driven(drags):
