@@ -22,6 +22,7 @@ part (sections II.2, V) in `flightlib.adjoint`.
 
 from __future__ import annotations
 
+from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -122,6 +123,36 @@ class ShapingFilter:
         spline = CubicSpline(self.altitudes, values)
         return spline, spline.derivative()
 
+    @cached_property
+    def _pieces(self):
+        """The splines' polynomial pieces as Python floats, for `_coefficients_at`."""
+        spline, slope = self._spline
+        knots = self.altitudes.tolist()
+        values = [spline.c[:, i, :].T.tolist() for i in range(len(knots) - 1)]
+        b1_slope = slope.c[:, :, 3].T.tolist()
+        return knots, values, b1_slope
+
+    def _coefficients_at(self, h: float) -> dict:
+        """`coefficients` at one altitude without numpy's per-call overhead (an integrator
+        asks for one altitude per step, tens of thousands of times in a run).
+
+        The same arithmetic as ``scipy.interpolate.PPoly``, in the same order (the interval
+        with x[i] <= h < x[i+1], the last one at the top knot, and the power sum
+        c3 + c2 s + c1 s^2 + c0 s^3 from the lowest order up), so the result is the spline's
+        to the last bit; tests/test_wind_models.py compares the two.
+        """
+        knots, values, b1_slope = self._pieces
+        h = min(max(h, knots[0]), knots[-1])
+        i = min(bisect_right(knots, h) - 1, len(knots) - 2)
+        s = h - knots[i]
+        s2 = s * s
+        s3 = s2 * s
+        out = {k: np.float64(((c3 + c2 * s) + c1 * s2) + c0 * s3)
+               for k, (c0, c1, c2, c3) in zip(("a0", "a1", "b0", "b1"), values[i], strict=True)}
+        d0, d1, d2 = b1_slope[i]
+        out["db1"] = np.float64((d2 + d1 * s) + d0 * s2)
+        return out
+
     def coefficients(self, h, *, check: bool = True) -> dict:
         """a0, a1, b0, b1 and db1/dh at altitude(s) ``h`` [km] (clamped to the knot range).
 
@@ -130,6 +161,8 @@ class ShapingFilter:
         """
         if as_flag(check, "check"):
             h = as_array(h, "h")
+        if isinstance(h, float) or (isinstance(h, np.ndarray) and h.ndim == 0):
+            return self._coefficients_at(float(h))
         hh = np.clip(np.asarray(h, dtype=float), self.altitudes[0], self.altitudes[-1])
         spline, slope = self._spline
         v = spline(hh)
@@ -144,6 +177,9 @@ class ShapingFilter:
         if as_flag(check, "check"):
             h = as_array(h, "h")
         c = self.coefficients(h, check=False)
+        if np.ndim(c["a0"]) == 0:               # one altitude: the integrators' case
+            return (np.array([[0.0, 1.0], [-c["a0"], -c["a1"]]]),
+                    np.array([c["b1"], c["b0"] - c["db1"] - c["a1"] * c["b1"]]))
         shape = np.shape(c["a0"])
         A = np.zeros(shape + (2, 2))
         A[..., 0, 1] = 1.0
