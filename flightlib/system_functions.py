@@ -6,19 +6,31 @@ freezes the coefficients at h*; the system function H(j omega, h) is the transfo
 weighting function W(h, tau) over the age h - tau (Zadeh), and obeys a differential equation in
 h (eqs. (26)-(29)). Altitude is in km and the spatial frequency ``omega`` in rad/km, as in the
 report (its Table 1 uses omega = 0.1 and 0.01); the Euler example is in s and rad/s.
+
+Also here: the Green's function from the Wronskian of two homogeneous solutions (section IV.4,
+eq. (22)); and, for a state-space system with time-varying coefficients in time
+(`flightlib.adjoint.TimeVaryingSystem`, e.g. the wind-vehicle system), the system functions of
+its states (eq. (35)), the combined system function of a cascade by eq. (18) with the terms of
+Zadeh's product rule (17), and the moment that bounds the rule's Taylor remainder.
 """
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+from math import factorial
+
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from ._validation import as_array, as_choice, as_flag, as_scalar
+from ._validation import as_array, as_choice, as_flag, as_increasing, as_int, as_scalar
+from .adjoint import TimeVaryingSystem
 from .wind_models import ShapingFilter, as_altitudes, as_shaping_filter
 
 __all__ = [
     "frozen_transfer_function", "frozen_spectrum", "frozen_variance", "system_function",
     "euler_system_function", "euler_system_function_numeric", "table1", "table1_inverse",
+    "wronskian_green_function", "WronskianGreenFunction", "state_system_function",
+    "StateSystemFunction", "taylor_remainder_moment",
 ]
 
 
@@ -282,3 +294,413 @@ def table1_inverse(H1, H2, omega1: float = 0.1, omega2: float = 0.01) -> dict:
             rhs += [r.real, r.imag]
         out[idx] = np.linalg.solve(np.array(rows), np.array(rhs))
     return {k: out[..., i] for i, k in enumerate(("a0", "a1", "b0", "b1"))}
+
+
+# --------------------------------------------------------------------------------------
+# Green's function from the Wronskian (report section IV.4)
+# --------------------------------------------------------------------------------------
+@dataclass(frozen=True)
+class WronskianGreenFunction:
+    """Result of `wronskian_green_function`.
+
+    Attributes
+    ----------
+    green : ndarray
+        G(h, tau) at the requested altitudes h [km]: y per unit step of y' (y per km) at tau;
+        zero for h < tau (one-sided).
+    wronskian : float
+        W(tau) = phi1 phi2' - phi2 phi1' [-] (phi1 is dimensionless, phi2 in km), 1 at the
+        first knot.
+    n_steps : int
+        Steps the integrator took for phi1, phi2 (its local error is bounded by rtol per step).
+    """
+
+    green: np.ndarray
+    wronskian: float
+    n_steps: int
+
+
+def wronskian_green_function(filt: ShapingFilter, tau, h, *, rtol: float = 1e-11,
+                             atol: float = 1e-14) -> WronskianGreenFunction:
+    """The one-sided Green's function of y'' + a1(h) y' + a0(h) y from two homogeneous solutions
+    and their Wronskian (report section IV.4, eqs. (19)-(22)).
+
+    phi1 (phi1 = 1, phi1' = 0 at the filter's first knot) and phi2 (0, 1) are integrated once
+    over the filter's altitude range by `scipy.integrate.solve_ivp` (DOP853); then
+    W(tau) = phi1(tau) phi2'(tau) - phi2(tau) phi1'(tau) and, eq. (22),
+    G(h, tau) = [phi1(tau) phi2(h) - phi2(tau) phi1(h)] / W(tau) for h >= tau, 0 below: the
+    response of y to a unit step of y' at tau. (The weighting function of the full filter,
+    with its input operator b1 p + b0, follows from the state form's input column.)
+
+    Parameters
+    ----------
+    filt : ShapingFilter
+        Its a0, a1 define the homogeneous equation (b0, b1 are not used).
+    tau : float
+        Altitude of the unit impulse [km], inside the filter's range.
+    h : array_like
+        Altitudes [km] inside the filter's range.
+    rtol, atol : float
+        The integrator's tolerances.
+
+    Returns
+    -------
+    WronskianGreenFunction
+
+    See Also
+    --------
+    flightlib.wind_models.step_transitions : the transition matrix, whose element Phi12(h, tau)
+        is the same Green's function by another route.
+
+    Examples
+    --------
+    >>> k = np.linspace(0.0, 10.0, 5)
+    >>> f = ShapingFilter(k, np.full(5, 1.0), np.zeros(5), np.zeros(5), np.ones(5))
+    >>> r = wronskian_green_function(f, 1.0, [1.0, 1.0 + np.pi / 2])   # y'' + y: sin(h - tau)
+    >>> np.round(r.green, 9).tolist(), round(r.wronskian, 9)
+    ([0.0, 1.0], 1.0)
+    """
+    as_shaping_filter(filt)
+    lo, hi = float(filt.altitudes[0]), float(filt.altitudes[-1])
+    tau = as_scalar(tau, "tau", low=lo, high=hi)
+    hh = np.atleast_1d(as_array(h, "h", ndim=(0, 1)))
+    if np.any(hh < lo) or np.any(hh > hi):
+        raise ValueError(f"h must lie in the filter's altitude range [{lo}, {hi}] km, got "
+                         f"{hh.min()} to {hh.max()}")
+    rtol = as_scalar(rtol, "rtol", positive=True)
+    atol = as_scalar(atol, "atol", positive=True)
+
+    def homogeneous(s, z):                      # phi1 and phi2 with their slopes
+        c = filt.coefficients(s, check=False)
+        return [z[1], -c["a1"] * z[1] - c["a0"] * z[0], z[3], -c["a1"] * z[3] - c["a0"] * z[2]]
+
+    sol = solve_ivp(homogeneous, (lo, hi), [1.0, 0.0, 0.0, 1.0], method="DOP853", rtol=rtol,
+                    atol=atol, dense_output=True)
+    p1, dp1, p2, dp2 = sol.sol(tau)
+    wronskian = p1 * dp2 - p2 * dp1
+    phi = sol.sol(hh)
+    green = np.where(hh >= tau, (p1 * phi[2] - p2 * phi[0]) / wronskian, 0.0)
+    return WronskianGreenFunction(green, float(wronskian), int(sol.t.size))
+
+
+# --------------------------------------------------------------------------------------
+# System functions of a state-space system with time-varying coefficients (section IV.3, IV.8)
+# --------------------------------------------------------------------------------------
+def _as_system(system):
+    if not isinstance(system, TimeVaryingSystem):
+        raise TypeError(f"system must be a flightlib.adjoint.TimeVaryingSystem, got "
+                        f"{type(system).__name__}")
+    return system
+
+
+def _cascade_parts(system, split: int, t) -> tuple:
+    """A, B, c at t and the driven system's A_s, input column b_s and output parts."""
+    A, B, c = (np.asarray(f(t), dtype=float) for f in (system.A, system.B, system.c))
+    return A, B, c, A[split:, split:], A[split:, 0], c[split:], c[0]
+
+
+def _resolvent_powers(M, b, s, count: int) -> np.ndarray:
+    """(s I - M)^-(n+1) b for n = 0 .. count-1 and every s: shape (count, len(b), len(s))."""
+    n = M.shape[0]
+    out = np.empty((count, n, s.size), dtype=complex)
+    for j, sj in enumerate(s):
+        R = sj * np.eye(n) - M
+        v = b.astype(complex)
+        for q in range(count):
+            v = np.linalg.solve(R, v)
+            out[q, :, j] = v
+    return out
+
+
+@dataclass(frozen=True, eq=False)
+class StateSystemFunction:
+    """Result of `state_system_function`: H_x(j omega, t) and the rest at any t in [t0, t_end].
+
+    Attributes
+    ----------
+    system : flightlib.adjoint.TimeVaryingSystem
+    omega : ndarray
+        Frequencies [rad/s] (the units of the system's time).
+    t_end : float
+        End of the integration [s].
+    split : int or None
+        Number of filter states of a cascade (None: none).
+    n_derivatives : int
+        Highest s-derivative of the driven system's system function carried.
+    n_steps : int
+        Steps the integrator took (its local error is bounded by rtol per step).
+    solution : OdeSolution or ndarray
+        The dense solution, or (``dense=False``) the state at t_end only.
+    """
+
+    system: TimeVaryingSystem
+    omega: np.ndarray
+    t_end: float
+    split: int | None
+    n_derivatives: int
+    n_steps: int
+    solution: object
+
+    def _time(self, t) -> float:
+        return as_scalar(t, "t", low=self.system.t0, high=self.t_end)
+
+    def _rows(self, t) -> np.ndarray:
+        if callable(self.solution):
+            z = self.solution(t)
+        elif t == self.t_end:
+            z = self.solution
+        else:
+            raise ValueError(f"t must be t_end = {self.t_end} s: this solution was computed "
+                             f"with dense=False, got {t}")
+        m = z.size // 2
+        return (z[:m] + 1j * z[m:]).reshape(-1, self.omega.size)
+
+    def states(self, t) -> np.ndarray:
+        """H_x(j omega, t), shape (n_states, len(omega)): the system function of every state."""
+        return self._rows(self._time(t))[: self.system.n_states]
+
+    def output(self, t) -> np.ndarray:
+        """c(t)^T H_x(j omega, t), shape (len(omega),): the output's system function (for a
+        cascade, the combined system function H_c of eq. (18))."""
+        t = self._time(t)
+        return np.asarray(self.system.c(t), dtype=float) @ self.states(t)
+
+    def rate(self, t) -> np.ndarray:
+        """dH_x/dt = (A(t) - j omega I) H_x + B(t) from the equation itself, shape
+        (n_states, len(omega)) [per s]."""
+        t = self._time(t)
+        H = self.states(t)
+        return (np.asarray(self.system.A(t)) @ H - 1j * self.omega * H
+                + np.asarray(self.system.B(t))[:, None])
+
+    def derivatives(self, t) -> np.ndarray:
+        """d^n H_s / d s^n (s = j omega) for n = 0 .. n_derivatives, shape
+        (n_derivatives + 1, len(omega)): the driven system's own system function from its
+        input (filter state 0) to the output, with the output's direct part c_0 in n = 0."""
+        if self.split is None:
+            raise ValueError("derivatives needs a cascade: call state_system_function with "
+                             "split= (and n_derivatives=)")
+        t = self._time(t)
+        n, ns = self.system.n_states, self.system.n_states - self.split
+        G = self._rows(t)[n:].reshape(self.n_derivatives + 1, ns, self.omega.size)
+        _, _, _, _, _, c_s, c_0 = _cascade_parts(self.system, self.split, t)
+        out = np.einsum("i,nik->nk", c_s, G)
+        out[0] += c_0
+        return out
+
+
+def state_system_function(system: TimeVaryingSystem, omega, t_end, *, initial: str = "causal",
+                          split: int | None = None, n_derivatives: int = 0,
+                          rtol: float = 1e-9, atol: float | None = None,
+                          dense: bool = True) -> StateSystemFunction:
+    """System functions of the states of x' = A(t) x + B(t) w from their differential equation
+    (report section IV.8, eq. (35); with a cascade, section IV.3, eqs. (17)-(18)).
+
+    For an input e^(j omega t) the state is H_x(j omega, t) e^(j omega t), so
+    dH_x/dt = (A(t) - j omega I) H_x + B(t): the report's 2n real equations (35), integrated for
+    every frequency in one `scipy.integrate.solve_ivp` run (DOP853) from t0 to t_end. The
+    output's system function is c(t)^T H_x.
+
+    A cascade (Figs. 17-18) is a system whose first ``split`` states are a filter driven by
+    the noise and whose other states, the driven system, see only the filter's state 0 (the
+    wind v_w of `flightlib.adjoint.combined_system`): A[:split, split:] = 0,
+    A[split:, 1:split] = 0, B[split:] = 0 (checked at t0). Its combined system function by
+    eq. (18), H_c = H_s(j omega + d/dt, t) H_f, is c^T H_x: the driven system's own
+    system-function equation with H_f as its input. For Zadeh's product rule (17),
+    H_c = sum_n (1/n!) d^n H_s/ds^n d^n H_f/dt^n, ``n_derivatives`` carries the s-derivatives
+    G_n = d^n G_0/ds^n of the driven system's state system function G_0 as well, from
+    dG_0/dt = (A_s - s) G_0 + b_s and dG_n/dt = (A_s - s) G_n - n G_(n-1) (the first
+    differentiated n times with respect to s), b_s = A[split:, 0].
+
+    Parameters
+    ----------
+    system : flightlib.adjoint.TimeVaryingSystem
+    omega : array_like
+        Frequencies [rad/s], >= 0.
+    t_end : float
+        End time [s], after t0.
+    initial : {"causal", "frozen"}
+        "causal": H_x(t0) = 0, the input starts at t0 (G_n(t0) = 0 too). "frozen": the
+        coefficients are held at their t0 values before t0, so every function starts at its
+        frozen value, H_x(t0) = (sI - A(t0))^-1 B(t0) and G_n(t0) = (-1)^n n! (sI -
+        A_s(t0))^-(n+1) b_s(t0), as the report's analog runs started.
+    split : int, optional
+        Number of filter states of a cascade (1 <= split < n_states).
+    n_derivatives : int
+        Highest s-derivative carried (needs ``split``); 0 carries G_0 only.
+    rtol : float
+        The integrator's relative tolerance.
+    atol : float, optional
+        Its absolute tolerance; default rtol/100.
+    dense : bool
+        Keep the dense solution (the default), or only the state at t_end (DOP853's dense
+        output costs three more evaluations of the equations per step).
+
+    Returns
+    -------
+    StateSystemFunction
+        ``states(t)``, ``output(t)``, ``rate(t)`` and ``derivatives(t)`` at any t in
+        [t0, t_end] (at t_end only if ``dense=False``).
+
+    See Also
+    --------
+    system_function : the same for the wind filter in altitude (eqs. (27)-(29)).
+    flightlib.adjoint.adjoint_weighting_function : the weighting function, whose transform is
+        the same system function by the report's route.
+    flightlib.linear_systems.transfer_matrix : (sI - A)^-1 B of a constant system, the frozen
+        value.
+
+    Examples
+    --------
+    A constant first-order lag started from its frozen value stays there, 1/(s + 1):
+
+    >>> from flightlib.adjoint import TimeVaryingSystem
+    >>> lag = TimeVaryingSystem(lambda t: np.array([[-1.0]]), lambda t: np.array([1.0]),
+    ...                         lambda t: np.array([1.0]), 0.0, np.zeros((1, 1)))
+    >>> r = state_system_function(lag, [1.0], 5.0, initial="frozen")
+    >>> complex(np.round(r.output(5.0)[0], 9))
+    (0.5-0.5j)
+    """
+    _as_system(system)
+    w = _omega(omega)
+    t0 = system.t0
+    t_end = as_scalar(t_end, "t_end")
+    if not t_end > t0:
+        raise ValueError(f"t_end must be later than t0 = {t0} s, got {t_end}")
+    initial = as_choice(initial, "initial", ("causal", "frozen"))
+    n = system.n_states
+    if split is not None:
+        split = as_int(split, "split", low=1, high=n - 1)
+    n_derivatives = as_int(n_derivatives, "n_derivatives", low=0)
+    rtol = as_scalar(rtol, "rtol", positive=True)
+    atol = rtol * 1e-2 if atol is None else as_scalar(atol, "atol", positive=True)
+    dense = as_flag(dense, "dense")
+    k = w.size
+    s = 1j * w
+    A0 = np.asarray(system.A(t0), dtype=float)
+    B0 = np.asarray(system.B(t0), dtype=float)
+    if split is not None:
+        _, _, _, As0, bs0, _, _ = _cascade_parts(system, split, t0)
+        if (np.any(A0[:split, split:]) or np.any(A0[split:, 1:split]) or np.any(B0[split:])):
+            raise ValueError(f"system must be a cascade at split = {split}: the filter (states "
+                             f"0..{split - 1}) must not see the driven states, which must see "
+                             "filter state 0 only, and the noise must enter the filter only")
+        ns = n - split
+    else:
+        ns = 0
+    n_rows = n + (n_derivatives + 1) * ns
+
+    if initial == "causal":
+        Z0 = np.zeros((n_rows, k), dtype=complex)
+    else:
+        Z0 = [_resolvent_powers(A0, B0, s, 1)[0]]
+        if split is not None:
+            G0 = _resolvent_powers(As0, bs0, s, n_derivatives + 1)
+            Z0 += [(-1) ** q * factorial(q) * G0[q] for q in range(n_derivatives + 1)]
+        Z0 = np.concatenate(Z0)
+
+    def rhs(t, z):
+        A, B = np.asarray(system.A(t)), np.asarray(system.B(t))
+        Z = (z[: n_rows * k] + 1j * z[n_rows * k:]).reshape(n_rows, k)
+        d = A @ Z[:n] - s * Z[:n] + B[:, None]
+        if ns:
+            G = Z[n:].reshape(n_derivatives + 1, ns, k)
+            dG = np.einsum("ij,njk->nik", A[split:, split:], G) - s * G
+            dG[0] += A[split:, :1]
+            for q in range(1, n_derivatives + 1):
+                dG[q] -= q * G[q - 1]
+            d = np.concatenate([d, dG.reshape(-1, k)])
+        return np.concatenate([d.real.ravel(), d.imag.ravel()])
+
+    sol = solve_ivp(rhs, (t0, t_end), np.concatenate([Z0.real.ravel(), Z0.imag.ravel()]),
+                    method="DOP853", rtol=rtol, atol=atol, dense_output=dense)
+    return StateSystemFunction(system, w, t_end, split, n_derivatives, int(sol.t.size),
+                               sol.sol if dense else sol.y[:, -1])
+
+
+def taylor_remainder_moment(system: TimeVaryingSystem, t1, tau, *, split: int, order: int = 2,
+                            past: float = 600.0, n_past: int = 3001,
+                            rtol: float = 1e-10) -> float:
+    """int |W_s(t1, lambda)| (t1 - lambda)^N / N! d lambda: the factor of the Taylor remainder
+    of Zadeh's product rule (17) after N = ``order`` terms.
+
+    Expanding the filter's H_f(j omega, lambda) about lambda = t1 under the driven system's
+    weighting function W_s turns eq. (18) into (17) term by term; the remainder after N terms
+    is at most sup |d^N H_f/dt^N| times this moment. W_s(t1, lambda) = lambda_s(lambda)^T
+    b_s(lambda), the driven system's weighting function from its input (filter state 0), comes
+    from one backward run of its adjoint equations, d lambda_s/dt = -A_s^T lambda_s,
+    lambda_s(t1) = c_s(t1) (DOP853); the integral over [t0, t1] is taken by Simpson's rule on
+    ``tau``. Before t0 the coefficients are frozen at their t0 values (as in
+    `state_system_function`'s "frozen" start), so lambda_s(t0 - u) = exp(A_s(t0)^T u)
+    lambda_s(t0), integrated by Simpson's rule over u in [0, past] on ``n_past`` points.
+
+    Parameters
+    ----------
+    system : flightlib.adjoint.TimeVaryingSystem
+        A cascade (see `state_system_function`).
+    t1 : float
+        Observation time [s], after t0.
+    tau : array_like
+        Increasing grid from t0 to t1 [s] for Simpson's rule.
+    split : int
+        Number of filter states.
+    order : int
+        N >= 1.
+    past : float
+        Length of the frozen past integrated [s] (choose it long against the slowest decay
+        of A_s(t0)).
+    n_past : int
+        Points on [0, past], odd (>= 3).
+    rtol : float
+        The adjoint run's relative tolerance.
+
+    Returns
+    -------
+    float
+        [output per unit input, times s^N].
+
+    See Also
+    --------
+    state_system_function : the terms of (17) themselves.
+    flightlib.adjoint.adjoint_weighting_function : the weighting function of a whole system.
+
+    Examples
+    --------
+    A cascade whose driven part is a lag 1/(s + 2): W_s = exp(-2 (t1 - lambda)), and the
+    moment of order 2 over all the past is 1/2^3:
+
+    >>> from flightlib.adjoint import TimeVaryingSystem
+    >>> s = TimeVaryingSystem(lambda t: np.array([[-1.0, 0.0], [1.0, -2.0]]),
+    ...                       lambda t: np.array([1.0, 0.0]), lambda t: np.array([0.0, 1.0]),
+    ...                       0.0, np.zeros((2, 2)))
+    >>> round(taylor_remainder_moment(s, 5.0, np.linspace(0, 5, 501), split=1, past=40.0), 6)
+    0.125
+    """
+    from scipy.integrate import simpson
+
+    _as_system(system)
+    t0, n = system.t0, system.n_states
+    t1 = as_scalar(t1, "t1")
+    if not t1 > t0:
+        raise ValueError(f"t1 must be later than t0 = {t0} s, got {t1}")
+    tt = as_increasing(tau, "tau", min_size=3)
+    if tt[0] != t0 or tt[-1] != t1:
+        raise ValueError(f"tau must run from t0 = {t0} to t1 = {t1} s, got {tt[0]} to {tt[-1]}")
+    split = as_int(split, "split", low=1, high=n - 1)
+    order = as_int(order, "order", low=1)
+    past = as_scalar(past, "past", positive=True)
+    n_past = as_int(n_past, "n_past", low=3)
+    rtol = as_scalar(rtol, "rtol", positive=True)
+    c_s1 = np.asarray(system.c(t1), dtype=float)[split:]
+    lam = solve_ivp(lambda t, y: -np.asarray(system.A(t))[split:, split:].T @ y, (t1, t0), c_s1,
+                    method="DOP853", rtol=rtol, atol=rtol * 1e-3, dense_output=True)
+    b_s = np.stack([np.asarray(system.A(t))[split:, 0] for t in tt], 1)
+    W_s = np.einsum("ik,ik->k", lam.sol(tt), b_s)
+    A_s0 = np.asarray(system.A(t0))[split:, split:]
+    ev, V = np.linalg.eig(A_s0.T)
+    u = np.linspace(0.0, past, n_past)
+    W_past = np.real((V * np.exp(np.outer(u, ev))[:, None, :])
+                     @ np.linalg.solve(V, lam.sol(t0))) @ np.asarray(system.A(t0))[split:, 0]
+    weight = 1.0 / factorial(order)
+    return float(simpson(np.abs(W_s) * (t1 - tt) ** order * weight, x=tt)
+                 + simpson(np.abs(W_past) * (t1 - t0 + u) ** order * weight, x=u))

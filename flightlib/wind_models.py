@@ -934,25 +934,35 @@ APPENDIX3_PHI2 = np.array([.95, .88, .79, .68, .56, .43, .29, .15, .01, -.11, -.
                            -.44, -.52, -.58, -.62, -.64, -.64, -.63, -.60])
 
 
-def appendix3_functions(t, *, base: float = np.e, rate: float = 0.2, period: float = 19000.0):
+def appendix3_functions(t, *, base: float = np.e, rate: float = 0.2, period: float = 19000.0,
+                        bracket: float | None = None):
     """The report's Appendix III functions, t in metres:
 
     phi1 = base^(-rate t/period) sin(pi t/period),
-    phi2 = base^(-rate t/period) [cos(pi t/period) - (rate/pi) sin(pi t/period)].
+    phi2 = base^(-rate t/period) [cos(pi t/period) - bracket sin(pi t/period)],
 
-    As printed, base = e and rate = 0.2. Returns (phi1, phi2).
+    with bracket = rate/pi unless given (the value that makes the pair orthogonal for base e).
+    As printed, base = e and rate = 0.2. Returns (phi1, phi2). A free ``bracket`` lets the
+    printed phi2 column be fitted with its two constants apart.
 
     See Also
     --------
     orthonormal_fit : the same pair with alpha, beta fitted to a covariance.
+
+    Examples
+    --------
+    >>> p1, p2 = appendix3_functions(np.array([0.0, 9500.0]))
+    >>> np.round(p2, 4).tolist()            # cos 0 = 1; at a half period -(0.2/pi) e^-0.1
+    [1.0, -0.0576]
     """
     tt = as_array(t, "t", ndim=(0, 1))
     base = as_scalar(base, "base", positive=True)
     rate = as_scalar(rate, "rate")
     period = as_scalar(period, "period", positive=True)
+    bracket = rate / np.pi if bracket is None else as_scalar(bracket, "bracket")
     decay = base ** (-rate * tt / period)
     x = np.pi * tt / period
-    return decay * np.sin(x), decay * (np.cos(x) - rate / np.pi * np.sin(x))
+    return decay * np.sin(x), decay * (np.cos(x) - bracket * np.sin(x))
 
 
 def appendix3_fit() -> dict:

@@ -129,6 +129,7 @@ RESULT_TYPES = {
     mode_sensitivity.EigenvalueSensitivity, mode_sensitivity.RootSweep, checks.Check,
     adm.FrequencyResponse, ls.Eigensystem, ls.ModalProperties, ls.ChainFactors,
     wm.EnsembleStatistics, wm.Synthesis, ad.MonteCarloVariance, pr.BladeState,
+    sf.WronskianGreenFunction, sf.StateSystemFunction,
     pr.TransferLines, pr.LoadSpectrum,
 }
 
@@ -495,6 +496,31 @@ add(sf.table1_inverse,
     dict(H1=np.array([f(0.1j) for f in _H_sf]), H2=np.array([f(0.01j) for f in _H_sf]),
          omega1=0.1, omega2=0.01),
     positive=("omega1", "omega2"), ndim={"H1": (0, 1), "H2": (0, 1)}, matched=(("H2", "H1"),))
+add(sf.wronskian_green_function,
+    dict(filt=_truth, tau=2.0, h=np.array([2.0, 3.0]), rtol=1e-8, atol=1e-10),
+    positive=("rtol", "atol"), nonnegative=("tau", "h"), ndim={"h": (0, 1)})  # in 0-20 km
+
+
+def _A_cascade(t):                 # a one-state filter driving a one-state lag (times in s)
+    return np.array([[-1.0, 0.0], [1.0, -2.0 - 0.1 * t]])
+
+
+_cascade = ad.TimeVaryingSystem(_A_cascade, lambda t: np.array([1.0, 0.0]),
+                                lambda t: np.array([0.5, 1.0]), 0.0, np.zeros((2, 2)))
+add(sf.state_system_function,
+    dict(system=_cascade, omega=np.array([0.0, 1.0]), t_end=1.0, initial="frozen", split=1,
+         n_derivatives=1, rtol=1e-6, atol=1e-8, dense=True),
+    positive=("t_end", "split", "rtol", "atol"), nonnegative=("omega", "n_derivatives"),
+    ndim={"omega": (0, 1)})
+_ssf = sf.state_system_function(_cascade, [0.5], 1.0, split=1, n_derivatives=1, rtol=1e-6)
+for _f in (_ssf.states, _ssf.output, _ssf.rate, _ssf.derivatives):
+    add(_f, dict(t=0.5), nonnegative=("t",),
+        id=f"system_functions.StateSystemFunction.{_f.__name__}")
+add(sf.taylor_remainder_moment,
+    dict(system=_cascade, t1=1.0, tau=np.linspace(0.0, 1.0, 5), split=1, order=2, past=10.0,
+         n_past=11, rtol=1e-8),
+    positive=("t1", "split", "order", "past", "n_past", "rtol"), nonnegative=("tau",),
+    ndim={"tau": (1,)})
 
 
 # ======================================================================================
@@ -544,7 +570,7 @@ add(wm.synthesize_shaping_filter,
     positive=("smooth_window_km", "window_km", "smooth_km"),
     matched=(("profiles", "altitudes"),))
 add(wm.appendix3_functions,
-    dict(t=np.array([0.0, 1000.0, 9500.0]), base=np.e, rate=0.2, period=19000.0),
+    dict(t=np.array([0.0, 1000.0, 9500.0]), base=np.e, rate=0.2, period=19000.0, bracket=0.06),
     ndim={"t": (0, 1)}, positive=("base", "period"))   # t [m] and rate of either sign
 add(wm.orthonormal_fit,
     dict(covariance=_C_syn, altitudes=_h_syn, h_range=np.array([4.0, 14.0]), step_km=2.0),
