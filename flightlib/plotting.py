@@ -7,14 +7,19 @@ caller (or an explorer) can update them. None changes global ``rcParams`` or cal
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.colors import is_color_like
+from matplotlib.patches import FancyArrowPatch, Patch
+from matplotlib.text import Text
 
-from ._validation import as_array, as_flag, as_int, as_scalar
+from ._validation import as_array, as_choice, as_flag, as_int, as_scalar
 
 __all__ = ["PALETTE", "LINESTYLES", "line_cycle", "label", "splane", "stem_lines",
-           "mark_unstable_region"]
+           "mark_unstable_region", "DIAGRAM_FONTSIZE", "Block", "Arrow", "block", "arrow",
+           "polyline_arrow"]
 
 #: Line colours that stay apart for readers with colour-vision deficiency: the blue,
 #: vermillion, bluish green and reddish purple of Okabe & Ito's colour-universal-design
@@ -189,3 +194,264 @@ def mark_unstable_region(ax, *, alpha: float = 0.07):
                      zorder=0)
     ax.add_artist(rect)
     return rect
+
+
+# --------------------------------------------------------------------------------------
+# Block diagrams
+# --------------------------------------------------------------------------------------
+#: Font size [pt] of the block-diagram helpers' text: read from the back of a lecture room when
+#: a 10-12 inch wide figure fills the page's width (about 8 px per pt on the HTML page).
+DIAGRAM_FONTSIZE = 12.0
+
+
+def _point(value, name: str) -> np.ndarray:
+    p = as_array(value, name, ndim=1)
+    if p.size != 2:
+        raise ValueError(f"{name} must be a point (x, y), got {p.size} numbers")
+    return p
+
+
+@dataclass(frozen=True)
+class Block:
+    """A drawn block: its patch, its text and the mid-points of its four sides [data units].
+
+    ``left``, ``right``, ``top`` and ``bottom`` are where arrows into and out of the block
+    start and end (on the outline of a box, on the circle of a summing junction).
+    """
+
+    patch: Patch
+    label: Text
+    center: tuple
+    width: float
+    height: float
+
+    @property
+    def left(self) -> tuple:
+        return (self.center[0] - self.width / 2, self.center[1])
+
+    @property
+    def right(self) -> tuple:
+        return (self.center[0] + self.width / 2, self.center[1])
+
+    @property
+    def top(self) -> tuple:
+        return (self.center[0], self.center[1] + self.height / 2)
+
+    @property
+    def bottom(self) -> tuple:
+        return (self.center[0], self.center[1] - self.height / 2)
+
+
+@dataclass(frozen=True)
+class Arrow:
+    """A drawn arrow: its patch and its label's text (None without one)."""
+
+    patch: FancyArrowPatch
+    label: Text | None
+
+
+def block(ax, xy, text: str, *, width: float = 2.0, height: float = 0.8, shape: str = "round",
+          facecolor="white", fontsize: float = DIAGRAM_FONTSIZE, linewidth: float = 1.3) -> Block:
+    """Draw a block of a block diagram centred at ``xy`` with ``text`` inside.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+        Usually with ``ax.axis("off")``; the block is given in its data units.
+    xy : (float, float)
+        Centre [data units].
+    text : str
+        The block's text (may hold several lines and mathtext).
+    width, height : float
+        Outer size [data units], the rounding included; for ``shape="circle"`` the diameter
+        is ``width`` and ``height`` is ignored.
+    shape : {"round", "square", "circle"}
+        A box with rounded corners, a plain box, or a circle (a summing junction; round on
+        axes with equal aspect, ``ax.set_aspect("equal")``).
+    facecolor : colour
+        Fill; the block hides lines drawn beneath it.
+    fontsize : float
+        [pt]; default `DIAGRAM_FONTSIZE`.
+    linewidth : float
+        Outline width [pt].
+
+    Returns
+    -------
+    Block
+        Its ``left``, ``right``, ``top`` and ``bottom`` points are the ends for `arrow`.
+
+    See Also
+    --------
+    arrow : a signal between blocks.
+    polyline_arrow : a signal with corners (feedback paths).
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().subplots()
+    >>> b = block(ax, (3.0, 1.0), "$G(s)$", width=2.0, height=1.0)
+    >>> b.left, b.top
+    ((2.0, 1.0), (3.0, 1.5))
+    """
+    from matplotlib.patches import Circle, FancyBboxPatch
+
+    ax = _axes(ax)
+    x, y = _point(xy, "xy")
+    text = _text(text, "text")
+    width = as_scalar(width, "width", positive=True)
+    height = as_scalar(height, "height", positive=True)
+    shape = as_choice(shape, "shape", ("round", "square", "circle"))
+    facecolor = _colour(facecolor, "facecolor")
+    fontsize = as_scalar(fontsize, "fontsize", positive=True)
+    linewidth = as_scalar(linewidth, "linewidth", nonnegative=True)
+    style = dict(fc=facecolor, ec="black", lw=linewidth, zorder=3)
+    if shape == "circle":
+        height = width
+        patch = Circle((x, y), width / 2, **style)
+    else:
+        # the rounding pad grows the box on every side: draw the inner box smaller by it
+        pad = 0.06 * min(width, height) if shape == "round" else 0.0
+        patch = FancyBboxPatch((x - width / 2 + pad, y - height / 2 + pad), width - 2 * pad,
+                               height - 2 * pad, boxstyle=f"{shape},pad={pad}", **style)
+    ax.add_patch(patch)
+    inside = ax.text(x, y, text, ha="center", va="center", fontsize=fontsize, zorder=4)
+    return Block(patch, inside, (float(x), float(y)), width, height)
+
+
+def _label(ax, anchor, text, offset, ha, va, fontsize, color):
+    return ax.annotate(text, xy=anchor, xytext=offset, textcoords="offset points", ha=ha,
+                       va=va, fontsize=fontsize, color=color, zorder=4)
+
+
+def arrow(ax, start, end, text: str | None = None, *, text_at: str = "middle",
+          offset=(0.0, 4.0), ha: str | None = None, va: str | None = None, color="black",
+          linestyle: str = "-", linewidth: float = 1.4, head: bool = True,
+          curvature: float = 0.0, fontsize: float = DIAGRAM_FONTSIZE) -> Arrow:
+    """Draw a signal arrow from ``start`` to ``end`` (data units), with an optional label.
+
+    The arrow runs exactly between the two points (no shrinking), so it meets a `Block`'s
+    side when given ``block.left`` or ``block.right``; the head's tip is at ``end``.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    start, end : (float, float)
+        Tail and tip [data units].
+    text : str, optional
+        The signal's name.
+    text_at : {"middle", "end", "start"}
+        Where the label is anchored.
+    offset : (float, float)
+        The label's offset from its anchor [pt]: a gap in points keeps the same look on any
+        axes. Default 4 pt above.
+    ha, va : str, optional
+        The label's alignment; by default centred above the middle, or left of the anchor
+        and vertically centred at the ends.
+    color : colour
+        Of the arrow and its label.
+    linestyle : str
+        Of the shaft, e.g. "--".
+    linewidth : float
+        [pt].
+    head : bool
+        False draws a plain line.
+    curvature : float
+        0 for straight; otherwise matplotlib's ``arc3`` ``rad``: the arc's control point lies
+        ``curvature`` chord lengths from the chord's middle, to the right of the direction of
+        travel for a positive value.
+    fontsize : float
+        [pt].
+
+    Returns
+    -------
+    Arrow
+
+    See Also
+    --------
+    block : the blocks the arrows join.
+    polyline_arrow : an arrow with corners.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().subplots()
+    >>> a = arrow(ax, (0.0, 0.0), (2.0, 0.0), "$u$")
+    >>> a.label.get_text(), a.label.xy
+    ('$u$', (1.0, 0.0))
+    """
+    ax = _axes(ax)
+    p, q = _point(start, "start"), _point(end, "end")
+    text = _text(text, "text", optional=True)
+    text_at = as_choice(text_at, "text_at", ("middle", "end", "start"))
+    dx, dy = _point(offset, "offset")
+    ha = None if ha is None else as_choice(ha, "ha", ("left", "center", "right"))
+    va = None if va is None else as_choice(va, "va", ("top", "center", "bottom", "baseline"))
+    color = _colour(color, "color")
+    linestyle = as_choice(linestyle, "linestyle", ("-", "--", "-.", ":"))
+    linewidth = as_scalar(linewidth, "linewidth", positive=True)
+    head = as_flag(head, "head")
+    curvature = as_scalar(curvature, "curvature")
+    fontsize = as_scalar(fontsize, "fontsize", positive=True)
+    patch = FancyArrowPatch(tuple(p), tuple(q), arrowstyle="-|>" if head else "-",
+                            mutation_scale=4 + 7 * linewidth, shrinkA=0, shrinkB=0,
+                            connectionstyle=f"arc3,rad={curvature}", color=color, lw=linewidth,
+                            linestyle=linestyle, zorder=2)
+    ax.add_patch(patch)
+    name = None
+    if text:
+        anchor = {"middle": (p + q) / 2, "end": q, "start": p}[text_at]
+        if text_at == "middle":
+            ha, va = ha or "center", va or "bottom"
+        else:
+            ha, va = ha or "left", va or "center"
+        name = _label(ax, tuple(float(v) for v in anchor), text, (dx, dy), ha, va, fontsize,
+                      color)
+    return Arrow(patch, name)
+
+
+def polyline_arrow(ax, points, *, color="black", linewidth: float = 1.4,
+                   head: bool = True) -> FancyArrowPatch:
+    """Draw a signal path through ``points`` (data units) with its head at the last point:
+    feedback loops and branches that turn corners.
+
+    Parameters
+    ----------
+    ax : matplotlib Axes
+    points : array_like, shape (m, 2)
+        The corners, from the tail (m >= 2).
+    color : colour
+    linewidth : float
+        [pt].
+    head : bool
+        False draws the path without a head (a branch that joins another path).
+
+    Returns
+    -------
+    matplotlib.patches.FancyArrowPatch
+
+    See Also
+    --------
+    arrow : a straight or curved arrow with a label.
+
+    Examples
+    --------
+    >>> from matplotlib.figure import Figure
+    >>> ax = Figure().subplots()
+    >>> path = polyline_arrow(ax, [(0, 0), (0, 1), (2, 1)])
+    >>> path.get_path().vertices[0].tolist()
+    [0.0, 0.0]
+    """
+    from matplotlib.path import Path
+
+    ax = _axes(ax)
+    pts = as_array(points, "points", ndim=2, min_size=4)
+    if pts.shape[1] != 2:
+        raise ValueError(f"points must have shape (m, 2), got {pts.shape}")
+    color = _colour(color, "color")
+    linewidth = as_scalar(linewidth, "linewidth", positive=True)
+    head = as_flag(head, "head")
+    patch = FancyArrowPatch(path=Path(pts), arrowstyle="-|>" if head else "-",
+                            mutation_scale=4 + 7 * linewidth, color=color, lw=linewidth,
+                            zorder=2)
+    ax.add_patch(patch)
+    return patch

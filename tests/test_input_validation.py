@@ -129,7 +129,7 @@ RESULT_TYPES = {
     mode_sensitivity.EigenvalueSensitivity, mode_sensitivity.RootSweep, checks.Check,
     adm.FrequencyResponse, ls.Eigensystem, ls.ModalProperties, ls.ChainFactors,
     wm.EnsembleStatistics, wm.Synthesis, ad.MonteCarloVariance, pr.BladeState,
-    sf.WronskianGreenFunction, sf.StateSystemFunction,
+    sf.WronskianGreenFunction, sf.StateSystemFunction, plotting.Block, plotting.Arrow,
     pr.TransferLines, pr.LoadSpectrum,
 }
 
@@ -746,6 +746,20 @@ add(plotting.stem_lines, dict(ax=_ax, x=np.array([1.0, 2.0]), y=np.array([0.5, 0
     ndim={"x": (1,), "y": (1,)}, matched=(("x", "y"),), allow={"x": {"empty"}, "y": {"empty"}})
 add(plotting.mark_unstable_region, dict(ax=_ax, alpha=0.07), nonnegative=("alpha",))
 add(plotting.line_cycle, dict(n=4), positive=("n",))
+add(plotting.block, dict(ax=_ax, xy=np.array([1.0, 2.0]), text="S", width=2.0, height=0.8,
+                         shape="circle", facecolor="white", fontsize=12.0, linewidth=1.3),
+    ndim={"xy": (1,)}, text=("text",), positive=("width", "height", "fontsize"),
+    nonnegative=("linewidth",), allow={"text": {"empty"}})   # an empty block is drawable
+add(plotting.arrow,
+    dict(ax=_ax, start=np.array([0.0, 0.0]), end=np.array([1.0, 0.0]), text="u",
+         text_at="end", offset=np.array([0.0, 4.0]), ha="left", va="baseline", color="C1",
+         linestyle="--", linewidth=1.4, head=True, curvature=0.2, fontsize=12.0),
+    ndim={"start": (1,), "end": (1,), "offset": (1,)}, text=("text",),
+    positive=("linewidth", "fontsize"), allow={"text": {"empty"}})   # empty: no label
+add(plotting.polyline_arrow,
+    dict(ax=_ax, points=np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]), color="C2",
+         linewidth=1.4, head=False),
+    ndim={"points": (2,)}, positive=("linewidth",))
 add(explorers.nice_limit, dict(value=0.37, floor=1e-3), positive=("floor",))
 add(explorers.Control, dict(name="zeta", label="ζ [-]", value=0.5, low=0.0, high=2.0, step=0.01,
                             kind="float", options=()),
