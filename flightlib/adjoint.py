@@ -549,9 +549,12 @@ def combined_system(vehicle: LaunchVehicle, wind: ShapingFilter, *, t0: float = 
             M[3] = -k["mu_beta"] * beta_row + k["mu_alpha"] * alpha
             M[4] = zdd
             B = np.concatenate([np.sqrt(hdot) * Bf, np.zeros(3)])
-            c = {"bending_moment": k["M_alpha"] * alpha + k["M_beta"] * beta_row,
-                 "angle_of_attack": alpha, "wind": np.eye(5)[0], "attitude": np.eye(5)[2],
-                 "drift_rate": np.eye(5)[4]}[output]
+            if output == "bending_moment":
+                c = k["M_alpha"] * alpha + k["M_beta"] * beta_row
+            elif output == "angle_of_attack":
+                c = alpha
+            else:                                       # one state: a unit row
+                c = np.eye(5)[{"wind": 0, "attitude": 2, "drift_rate": 4}[output]]
             memo.update(t=t, A=M, B=B, c=c)
         return memo
 

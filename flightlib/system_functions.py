@@ -145,13 +145,15 @@ def system_function(filt: ShapingFilter, omega, altitudes, *, initial: str = "ca
     initial = as_choice(initial, "initial", ("causal", "frozen"))
     rtol = as_scalar(rtol, "rtol", positive=True)
     k = w.size
+    two_w, w2 = 2 * w, w**2
 
     def rhs(s, z):
         c = filt.coefficients(s, check=False)
+        a1 = c["a1"]
+        a0w, a1w = c["a0"] - w2, a1 * w
         Hr, dHr, Hi, dHi = z.reshape(4, k)
-        ddHr = c["b0"] - c["a1"] * dHr + 2 * w * dHi - (c["a0"] - w**2) * Hr + c["a1"] * w * Hi
-        ddHi = w * c["b1"] - c["a1"] * dHi - 2 * w * dHr - (c["a0"] - w**2) * Hi \
-            - c["a1"] * w * Hr
+        ddHr = c["b0"] - a1 * dHr + two_w * dHi - a0w * Hr + a1w * Hi
+        ddHi = w * c["b1"] - a1 * dHi - two_w * dHr - a0w * Hi - a1w * Hr
         return np.concatenate([dHr, ddHr, dHi, ddHi])
 
     if initial == "causal":

@@ -74,6 +74,38 @@ def as_shaping_filter(filt, name: str = "filt") -> ShapingFilter:
     return filt
 
 
+class _CubicPieces:
+    """A scipy ``PPoly`` (a ``CubicSpline`` or its derivative, any number of values per knot)
+    evaluated at one point in plain Python: an integrator's right-hand side asks for one
+    point at a time, where numpy's per-call overhead is most of the cost.
+
+    The arithmetic is PPoly's, in its order: the interval with x[i] <= x < x[i+1] (the first
+    or last one outside the knots, extrapolating), and the power sum
+    c[k-1] + c[k-2] s + c[k-3] s^2 + ... from the lowest order up with s = x - x[i], the powers
+    built by repeated multiplication. So the result is the spline's to the last bit;
+    tests/test_wind_models.py compares the two.
+    """
+
+    __slots__ = ("knots", "pieces")
+
+    def __init__(self, spline):
+        self.knots = spline.x.tolist()
+        # per interval, per value: the coefficients from the constant term up
+        self.pieces = [spline.c[::-1, i, :].T.tolist() for i in range(len(self.knots) - 1)]
+
+    def __call__(self, x: float) -> list:
+        i = min(max(bisect_right(self.knots, x) - 1, 0), len(self.knots) - 2)
+        s = x - self.knots[i]
+        out = []
+        for coefs in self.pieces[i]:
+            res, z = 0.0, 1.0
+            for c in coefs:
+                res = res + c * z
+                z *= s
+            out.append(res)
+        return out
+
+
 @dataclass(frozen=True, eq=False)
 class ShapingFilter:
     """Second-order wind shaping filter with altitude-varying coefficients (report eq. (2)).
@@ -125,32 +157,18 @@ class ShapingFilter:
 
     @cached_property
     def _pieces(self):
-        """The splines' polynomial pieces as Python floats, for `_coefficients_at`."""
+        """The value and slope splines as `_CubicPieces`, for `_coefficients_at`."""
         spline, slope = self._spline
-        knots = self.altitudes.tolist()
-        values = [spline.c[:, i, :].T.tolist() for i in range(len(knots) - 1)]
-        b1_slope = slope.c[:, :, 3].T.tolist()
-        return knots, values, b1_slope
+        return _CubicPieces(spline), _CubicPieces(slope)
 
     def _coefficients_at(self, h: float) -> dict:
         """`coefficients` at one altitude without numpy's per-call overhead (an integrator
-        asks for one altitude per step, tens of thousands of times in a run).
-
-        The same arithmetic as ``scipy.interpolate.PPoly``, in the same order (the interval
-        with x[i] <= h < x[i+1], the last one at the top knot, and the power sum
-        c3 + c2 s + c1 s^2 + c0 s^3 from the lowest order up), so the result is the spline's
-        to the last bit; tests/test_wind_models.py compares the two.
-        """
-        knots, values, b1_slope = self._pieces
-        h = min(max(h, knots[0]), knots[-1])
-        i = min(bisect_right(knots, h) - 1, len(knots) - 2)
-        s = h - knots[i]
-        s2 = s * s
-        s3 = s2 * s
-        out = {k: np.float64(((c3 + c2 * s) + c1 * s2) + c0 * s3)
-               for k, (c0, c1, c2, c3) in zip(("a0", "a1", "b0", "b1"), values[i], strict=True)}
-        d0, d1, d2 = b1_slope[i]
-        out["db1"] = np.float64((d2 + d1 * s) + d0 * s2)
+        asks for one altitude per step, tens of thousands of times in a run); the same
+        numbers as the vectorised spline to the last bit (see `_CubicPieces`)."""
+        values, slope = self._pieces
+        h = min(max(h, values.knots[0]), values.knots[-1])
+        out = dict(zip(("a0", "a1", "b0", "b1"), map(np.float64, values(h)), strict=True))
+        out["db1"] = np.float64(slope(h)[3])
         return out
 
     def coefficients(self, h, *, check: bool = True) -> dict:
@@ -734,10 +752,10 @@ def _integrate_b2(h, a0, a1, p21, q, b1):
     On sampled data B2 is kept where the equation is stable (a1 + B2/b1 >= a1/10); exact
     data never reach that limit."""
     m = h.size
-    curves = CubicSpline(h, np.stack([a0, a1, p21, q, b1], axis=-1))
+    curves = _CubicPieces(CubicSpline(h, np.stack([a0, a1, p21, q, b1], axis=-1)))
 
     def b2_of(s, p22):
-        a0s, a1s, p21s, qs, b1s = curves(s)
+        a0s, a1s, p21s, qs, b1s = curves(float(s))
         return a0s, a1s, p21s, max((qs - p22) / b1s, -0.9 * a1s * b1s)
 
     def rhs(s, z):
