@@ -28,6 +28,7 @@ from .wind_models import ShapingFilter, as_altitudes, as_shaping_filter
 
 __all__ = [
     "frozen_transfer_function", "frozen_spectrum", "frozen_variance", "system_function",
+    "slowly_varying_system_function",
     "euler_system_function", "euler_system_function_numeric", "table1", "table1_inverse",
     "wronskian_green_function", "WronskianGreenFunction", "state_system_function",
     "StateSystemFunction", "taylor_remainder_moment",
@@ -166,6 +167,67 @@ def system_function(filt: ShapingFilter, omega, altitudes, *, initial: str = "ca
                     atol=rtol * 1e-3, t_eval=h)
     Hr, _, Hi, _ = sol.y.reshape(4, k, h.size)
     return Hr + 1j * Hi
+
+
+def slowly_varying_system_function(filt: ShapingFilter, omega, altitudes, *,
+                                   n_corrections: int = 3) -> np.ndarray:
+    """Zadeh's system function by the slowly-varying recurrence (report eqs. (31)-(34)).
+
+    Written as A(j omega, h) H + (a1 + 2 j omega) H' + H'' = B(j omega, h), with
+    A = (j omega)^2 + a1 j omega + a0 and B = b1 j omega + b0, eq. (27) solved for H gives
+    eq. (31); starting from the frozen function H_0 = B/A (eq. (30)),
+
+        H_(k+1) = H_f - [(a1 + 2 j omega) H_k' + H_k''] / A,
+
+    eqs. (32)-(34). The altitude derivatives of H_k are those of a cubic spline through H_k on
+    ``altitudes``. The report restricts it to slowly varying coefficients: it is an
+    asymptotic series in the rate of change of the coefficients over the filter's memory and
+    a wavelength, good at high frequency, where H tends to H_f.
+
+    Parameters
+    ----------
+    filt : ShapingFilter
+    omega : array_like
+        Frequencies [rad/km], >= 0.
+    altitudes : array_like
+        Increasing altitudes [km], fine enough for the splines' second derivatives.
+    n_corrections : int
+        Number of steps of the recurrence (>= 0).
+
+    Returns
+    -------
+    ndarray, complex, shape (n_corrections + 1, len(omega), len(altitudes))
+        H_0 (frozen), H_1, ... [(m/s) km^1/2 per unit noise].
+
+    See Also
+    --------
+    system_function : the same from its differential equation (exact for any variation).
+    frozen_transfer_function : H_0.
+
+    Examples
+    --------
+    With constant coefficients every step returns the frozen function:
+
+    >>> k = np.linspace(0.0, 10.0, 5)
+    >>> f = ShapingFilter(k, np.full(5, 0.5), np.full(5, 1.0), np.full(5, 2.0), np.ones(5))
+    >>> H = slowly_varying_system_function(f, [0.5], np.linspace(0, 10, 21), n_corrections=2)
+    >>> bool(np.allclose(H[2], H[0], rtol=1e-12))
+    True
+    """
+    from scipy.interpolate import CubicSpline
+
+    as_shaping_filter(filt)
+    w = _omega(omega)
+    h = as_altitudes(altitudes, min_size=4)
+    n_corrections = as_int(n_corrections, "n_corrections", low=0)
+    c = filt.coefficients(h)
+    s = 1j * w[:, None]
+    A = s**2 + c["a1"] * s + c["a0"]
+    H = [(c["b1"] * s + c["b0"]) / A]
+    for _ in range(n_corrections):
+        spline = CubicSpline(h, H[-1], axis=-1)
+        H.append(H[0] - ((2 * s + c["a1"]) * spline(h, 1) + spline(h, 2)) / A)
+    return np.stack(H)
 
 
 def euler_system_function(omega, t, a: float = 1.0, *, causal: bool = True) -> np.ndarray:

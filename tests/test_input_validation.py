@@ -486,6 +486,10 @@ add(sf.system_function,
     dict(filt=_truth, omega=np.array([0.1]), altitudes=np.linspace(2.0, 4.0, 3),
          initial="frozen", rtol=1e-6),
     nonnegative=("omega",), positive=("rtol",), ndim={"omega": (0, 1), "altitudes": (1,)})
+add(sf.slowly_varying_system_function,
+    dict(filt=_truth, omega=np.array([0.1, 1.0]), altitudes=np.linspace(2.0, 4.0, 5),
+         n_corrections=2),
+    nonnegative=("omega", "n_corrections"), ndim={"omega": (0, 1), "altitudes": (1,)})
 add(sf.euler_system_function, dict(omega=np.array([2.0]), t=3.0, a=1.5, causal=True),
     positive=("omega", "t", "a"), ndim={"omega": (0, 1)})
 # the differential equation also gives omega = 0 (H = t/(a + 1)); the closed form refuses it

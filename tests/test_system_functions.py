@@ -335,3 +335,39 @@ def test_taylor_remainder_moment_of_a_lag_in_closed_form():
         assert got == pytest.approx(exact, abs=bound + 1000 * 1e-10 * exact)
     with pytest.raises(ValueError, match="tau"):
         sf.taylor_remainder_moment(system, t1, np.linspace(1.0, t1, 11), split=1)
+
+
+def test_slowly_varying_recurrence_is_exact_for_quadratic_input_coefficients():
+    # Constant a0, a1 and quadratic b0(h), b1(h), so B = b1 s + b0 is quadratic in h: the
+    # particular solution of eq. (27), H'' + k H' + A H = B with k = a1 + 2s, is
+    # H_p = B/A - k B'/A^2 + (k^2 - A) B''/A^3 (substitute: the B' and B'' terms cancel), and
+    # the recurrence (32)-(34) reaches it in two steps and stays there. The not-a-knot splines
+    # reproduce quadratics exactly, so only rounding remains, and each step amplifies it: a
+    # spline through values off by e has slope errors up to about 3 e/dh and curvature errors
+    # up to about 12 e/dh^2, so a step multiplies the error by G = (3|k|/dh + 12/dh^2)/|A|.
+    # Starting from a few ulps of |H| (4 eps), three steps leave 4 eps |H| (1 + G + G^2 + G^3).
+    knots = np.linspace(0.0, 10.0, 11)
+    a0, a1 = 0.5, 0.8
+    f = wm.ShapingFilter(knots, np.full(11, a0), np.full(11, a1),
+                         1.0 + 0.3 * knots - 0.02 * knots**2, 2.0 - 0.1 * knots + 0.01 * knots**2)
+    h, dh = np.linspace(0.0, 10.0, 11), 1.0
+    w = np.array([0.2, 1.0, 5.0])
+    H = sf.slowly_varying_system_function(f, w, h, n_corrections=3)
+    s = 1j * w[:, None]
+    A, k = s**2 + a1 * s + a0, a1 + 2 * s
+    B = s * (2.0 - 0.1 * h + 0.01 * h**2) + (1.0 + 0.3 * h - 0.02 * h**2)
+    dB, d2B = s * (-0.1 + 0.02 * h) + (0.3 - 0.04 * h), s * 0.02 - 0.04
+    H_p = B / A - k * dB / A**2 + (k**2 - A) * d2B / A**3
+    G = (3 * np.abs(k) / dh + 12 / dh**2) / np.abs(A)
+    tol = 4 * np.finfo(float).eps * np.abs(H_p).max(axis=1, keepdims=True) * (1 + G + G**2 + G**3)
+    assert np.all(np.abs(H[0] - B / A) <= tol)                          # H_0 is H_f
+    assert np.all(np.abs(H[2] - H_p) <= tol) and np.all(np.abs(H[3] - H_p) <= tol)
+    assert np.all(np.abs(H[1] - H_p) > 1e3 * tol)                       # one step is not enough
+
+
+def test_slowly_varying_recurrence_refuses_bad_input():
+    f = wm.truth_filter()
+    with pytest.raises(ValueError, match="n_corrections"):
+        sf.slowly_varying_system_function(f, [1.0], np.linspace(0, 5, 11), n_corrections=-1)
+    with pytest.raises(ValueError, match="altitudes"):
+        sf.slowly_varying_system_function(f, [1.0], [0.0, 2.0, 1.0, 3.0])
