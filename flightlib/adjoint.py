@@ -22,6 +22,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass, fields
+from math import sqrt
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -520,39 +521,47 @@ def combined_system(vehicle: LaunchVehicle, wind: ShapingFilter, *, t0: float = 
     output = as_choice(output, "output", _OUTPUTS)
     traj = vehicle.trajectory
 
-    alpha_row = np.array([0.0, 0.0, 1.0, 0.0, 0.0])          # + v_w/V and - z'/V below
-    beta0_row = np.array([0.0, 0.0, vehicle.k_phi, vehicle.k_rate, 0.0])
+    beta0_row = (0.0, 0.0, vehicle.k_phi, vehicle.k_rate, 0.0)
+    k_accel = vehicle.k_accel
     memo = {}
 
     def at(t):
-        """A, B and c at time t, computed once per t (solve_ivp asks for A and B together)."""
+        """A, B and c at time t, computed once per t (solve_ivp asks for A and B together).
+        The rows are built from Python floats (numpy's per-call overhead on 5-element rows
+        was most of the cost), element by element with the arithmetic of the row formulas."""
         t = float(t)
         if memo.get("t") != t:
             k = vehicle._coefficients(t)
             hdot = float(traj._climb_rate(t))
             Af, Bf = wind.matrices(float(traj._altitude(t)), check=False)
             V = k["V"]
-            alpha = alpha_row.copy()
-            alpha[0], alpha[4] = 1 / V, -1 / V          # alpha = phi - z'/V + v_w/V
-            M = np.zeros((5, 5))
-            M[:2, :2] = hdot * Af
-            M[2, 3] = 1.0
+            alpha = [1 / V, 0.0, 1.0, 0.0, -1 / V]         # alpha = phi - z'/V + v_w/V
             # z'' = g_phi phi + g_beta beta + g_alpha alpha with beta = beta0 + k_accel z''
-            rest = k["g_alpha"] * alpha + k["g_beta"] * beta0_row
+            g_alpha, g_beta = k["g_alpha"], k["g_beta"]
+            rest = [g_alpha * a + g_beta * b for a, b in zip(alpha, beta0_row, strict=True)]
             rest[2] += k["g_phi"]
-            loop = 1.0 - k["g_beta"] * vehicle.k_accel
+            loop = 1.0 - g_beta * k_accel
             if abs(loop) < 1e-9:
-                raise ValueError(f"k_accel = {vehicle.k_accel} makes the accelerometer loop "
+                raise ValueError(f"k_accel = {k_accel} makes the accelerometer loop "
                                  f"singular at t = {t} s (1 - F_s k_accel/m = 0)")
-            zdd = rest / loop
-            beta_row = beta0_row + vehicle.k_accel * zdd
-            M[3] = -k["mu_beta"] * beta_row + k["mu_alpha"] * alpha
-            M[4] = zdd
-            B = np.concatenate([np.sqrt(hdot) * Bf, np.zeros(3)])
+            zdd = [r / loop for r in rest]
+            beta_row = [b + k_accel * z for b, z in zip(beta0_row, zdd, strict=True)]
+            mu_beta, mu_alpha = -k["mu_beta"], k["mu_alpha"]
+            (f00, f01), (f10, f11) = Af.tolist()
+            M = np.array([
+                [hdot * f00, hdot * f01, 0.0, 0.0, 0.0],
+                [hdot * f10, hdot * f11, 0.0, 0.0, 0.0],
+                [0.0, 0.0, 0.0, 1.0, 0.0],
+                [mu_beta * b + mu_alpha * a for b, a in zip(beta_row, alpha, strict=True)],
+                zdd])
+            root = sqrt(hdot)
+            B = np.array([root * Bf[0], root * Bf[1], 0.0, 0.0, 0.0])
             if output == "bending_moment":
-                c = k["M_alpha"] * alpha + k["M_beta"] * beta_row
+                m_alpha, m_beta = k["M_alpha"], k["M_beta"]
+                c = np.array([m_alpha * a + m_beta * b
+                              for a, b in zip(alpha, beta_row, strict=True)])
             elif output == "angle_of_attack":
-                c = alpha
+                c = np.array(alpha)
             else:                                       # one state: a unit row
                 c = np.eye(5)[{"wind": 0, "attitude": 2, "drift_rate": 4}[output]]
             memo.update(t=t, A=M, B=B, c=c)
