@@ -199,8 +199,9 @@ def mark_unstable_region(ax, *, alpha: float = 0.07):
 # --------------------------------------------------------------------------------------
 # Block diagrams
 # --------------------------------------------------------------------------------------
-#: Font size [pt] of the block-diagram helpers' text: read from the back of a lecture room when
-#: a 10-12 inch wide figure fills the page's width (about 8 px per pt on the HTML page).
+#: Font size [pt] of the block-diagram helpers' text, chosen for a projector: a figure 10-12 in
+#: wide shown about 800 px wide on the page sets 12 pt text at 11-13 px (the 9-10 pt the
+#: chapters' diagrams used before came out 8-10 px).
 DIAGRAM_FONTSIZE = 12.0
 
 
