@@ -429,9 +429,13 @@ class Explorer:
         IPython.display.HTML
             A matplotlib JavaScript animation whose slider scrubs through the values.
         """
+        import tempfile
+        from pathlib import Path
+
         import matplotlib
         from IPython.display import HTML
-        from matplotlib.animation import FuncAnimation
+        from matplotlib.animation import HTMLWriter
+        from matplotlib.colors import to_rgba
 
         control = {c.name: c for c in self.controls}.get(name)
         if control is None:
@@ -448,21 +452,36 @@ class Explorer:
         def shown(value):
             return f"{value:.3g}" if isinstance(value, (float, np.floating)) else str(value)
 
-        def frame(value):
-            self.update(**{**fixed, name: value})
-            title.set_text(f"{control.label} = {shown(value)}")
-            return []
-
-        anim = FuncAnimation(self.figure, frame, frames=frames, interval=interval_ms,
-                             blit=False, repeat=False)
-        with matplotlib.rc_context({"animation.embed_limit": 40.0}):
-            html = anim.to_jshtml(default_mode="once")
-        # Detach the animation from the canvas: otherwise its first-draw callback replays
-        # frame 0 at the next render, and a live widget used after a sweep snaps back to it.
-        self.figure.canvas.mpl_disconnect(anim._first_draw_id)
-        anim.event_source = None
-        del anim
-        title.set_text(blank)
+        # The frames are written by matplotlib's HTMLWriter, the writer of
+        # ``FuncAnimation.to_jshtml``, with the same settings (frame rate from the interval,
+        # frames saved at the figure's dpi on the facecolor composited to white), so the page
+        # is the same; but each frame is drawn once. ``Animation.save`` would also redraw the
+        # canvas after every frame (``draw_idle``) before saving it, and update to the first
+        # value once more first; and ``savefig`` lays out a figure that has a layout engine
+        # with a dry draw, though an explorer's layout is frozen after ``__init__``: so the
+        # engine (a placeholder) is set aside while the frames are saved. Plain text is drawn
+        # from the glyph cache, as in `render` (the same pixels, tested).
+        r, g, b, a = to_rgba(self.figure.get_facecolor())
+        facecolor = a * np.array([r, g, b]) + 1 - a
+        engine = self.figure.get_layout_engine()
+        writer = HTMLWriter(fps=1000 / interval_ms, embed_frames=True, default_mode="once",
+                            embed_limit=40.0)
+        try:
+            with matplotlib.rc_context({"figure.autolayout": False,
+                                        "figure.constrained_layout.use": False}):
+                self.figure.set_layout_engine(None)
+            with tempfile.TemporaryDirectory(prefix="flightlib-sweep-") as tmp:
+                path = Path(tmp) / "sweep.html"
+                with writer.saving(self.figure, path, self.figure.dpi), \
+                        self._text_from_cache():
+                    for value in frames:
+                        self.update(**{**fixed, name: value})
+                        title.set_text(f"{control.label} = {shown(value)}")
+                        writer.grab_frame(facecolor=facecolor, transparent=False)
+                html = path.read_text()
+        finally:
+            self.figure.set_layout_engine(engine)
+            title.set_text(blank)
         self.update(**fixed)
         # The template links Font Awesome 4 from a CDN for its button icons; a book read
         # offline cannot fetch it, and the book theme and JupyterLab ship Font Awesome.
