@@ -161,9 +161,13 @@ def time_varying_response(kernel, dt, f_i) -> np.ndarray:
     step = as_scalar(dt, "dt", positive=True)
     f = np.atleast_1d(as_array(f_i, "f_i", ndim=(0, 1)))
     tau = step * np.arange(h.shape[1])
-    c = trapezoid_weights(h.shape[1], step)
-    phase = np.exp(-2j * np.pi * np.outer(tau, f)) * c[:, None]
-    return h @ phase
+    c = trapezoid_weights(h.shape[1], step)[:, None]
+    theta = 2 * np.pi * np.outer(tau, f)
+    if np.iscomplexobj(h):
+        return h @ ((np.cos(theta) - 1j * np.sin(theta)) * c)
+    # a real kernel: two real products instead of one complex one (half the arithmetic, and
+    # no complex copy of h)
+    return h @ (np.cos(theta) * c) - 1j * (h @ (np.sin(theta) * c))
 
 
 def impulse_response_spectrum(kernel, dt, f_o) -> np.ndarray:
