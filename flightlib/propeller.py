@@ -566,8 +566,9 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
     Parameters
     ----------
     prop : Propeller
-    wavenumber : array_like, shape (3,)
-        [cycles per radius] on o'x'y'z'.
+    wavenumber : array_like, shape (3,) or (n, 3)
+        [cycles per radius] on o'x'y'z'; a stack of n wave vectors gives n responses (the
+        kernel is evaluated once for all of them).
     f_i : float
         [shaft orders].
     theta1 : array_like
@@ -575,7 +576,7 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
 
     Returns
     -------
-    ndarray of complex, shape (6, 3, n_t)
+    ndarray of complex, shape (6, 3, n_t), or (n, 6, 3, n_t) for a stack of wave vectors
         Loads per unit gust amplitude in each input component, time along the last axis.
 
     See Also
@@ -587,21 +588,37 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
     >>> z = simulate_gust_response(generic_three_blade(), [0, 0, 0], 0.0, [0.0, 1.0])
     >>> bool(np.allclose(z[..., 0], z[..., 1]))     # a uniform steady gust: constant loads
     True
+    >>> simulate_gust_response(generic_three_blade(), np.zeros((4, 3)), 0.0, [0.0, 1.0]).shape
+    (4, 6, 3, 2)
     """
-    k, _, _ = _wave(prop, wavenumber)
+    _check_propeller(prop)
+    k = as_array(wavenumber, "wavenumber", ndim=(1, 2))
+    if k.shape[-1] != 3:
+        raise ValueError("wavenumber must be (k_x, k_y, k_z) [cycles/R] or a stack of them, "
+                         f"shape (n, 3); got shape {k.shape}")
     f_i = as_scalar(f_i, "f_i")
     t1 = np.atleast_1d(as_array(theta1, "theta1", ndim=(0, 1)))
     st = blade_state(prop)
     eta, wq = st.eta[:, None], st.weight
     sa, ca = math.sin(prop.alpha_T), math.cos(prop.alpha_T)
-    out = np.zeros((6, 3, t1.size), dtype=complex)
+    stack = k.ndim == 2
+    out = np.zeros((k.shape[0], 6, 3, t1.size) if stack else (6, 3, t1.size), dtype=complex)
     for m in range(prop.blades):
         th = t1 + 2 * np.pi * m / prop.blades
         h = perturbation_matrix(prop, th, state=st)                     # (6, 3, n_eta, n_t)
         x = prop.advance_ratio * t1[None, :] + eta * np.sin(th) * sa
         y, z = eta * np.cos(th), eta * np.sin(th) * ca
-        phase = np.exp(1j * (2 * np.pi * (k[0] * x + k[1] * y + k[2] * z) + f_i * t1))
-        out += np.einsum("rjqt,qt,q->rjt", h, phase, wq)
+        if not stack:
+            phase = np.exp(1j * (2 * np.pi * (k[0] * x + k[1] * y + k[2] * z) + f_i * t1))
+            out += np.einsum("rjqt,qt,q->rjt", h, phase, wq)
+            continue
+        kx, ky, kz = (k[:, i, None, None] for i in range(3))
+        phase = np.exp(1j * (2 * np.pi * (kx * x + ky * y + kz * z) + f_i * t1))  # (n, q, t)
+        # the same sum over the radial nodes q, as one matrix product per time t:
+        # (t, 18, q) @ (t, q, n) -> (t, 18, n)
+        ht = np.moveaxis(h, -1, 0).reshape(t1.size, 18, -1)
+        pt = np.moveaxis(phase * wq[:, None], 0, -1).transpose(1, 0, 2)
+        out += np.moveaxis(ht @ pt, (0, 2), (-1, 0)).reshape(k.shape[0], 6, 3, t1.size)
     return out
 
 

@@ -683,7 +683,7 @@ add(pr.propeller_transfer_lines,
     nonnegative=("p_max",), positive=("n_theta",), ndim={"wavenumber": (1,)})
 add(pr.simulate_gust_response,
     dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, theta1=np.array([0.0, 1.0])),
-    ndim={"wavenumber": (1,), "theta1": (0, 1)})
+    ndim={"wavenumber": (1, 2), "theta1": (0, 1)})
 add(pr.lines_from_simulation, dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, n_samples=16),
     positive=("n_samples",), ndim={"wavenumber": (1,)})
 add(tb.energy_spectrum, dict(k=np.array([0.0, 0.01, 1.0]), sigma=1.0, L=10.0, model="dryden"),

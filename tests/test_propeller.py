@@ -237,6 +237,21 @@ def test_fig3_periodicity_of_the_propeller():
     np.testing.assert_allclose(z1, z0, rtol=0, atol=1e-14 * np.abs(z0).max())
 
 
+def test_stacked_wave_vectors_give_the_responses_one_by_one():
+    # the kernel evaluated once for a stack of wave vectors, the radial sum as a matrix
+    # product: the same sums in another order, so equal to rounding
+    rng = np.random.default_rng(5)
+    k = rng.normal(scale=[0.3, 2.0, 2.0], size=(7, 3))
+    t = np.linspace(0, 2 * np.pi, 40)
+    for prop in (PROP, generic_three_blade(alpha_T=0.2)):
+        stacked = simulate_gust_response(prop, k, 0.4, t)
+        single = np.array([simulate_gust_response(prop, kn, 0.4, t) for kn in k])
+        assert stacked.shape == (7, 6, 3, t.size)
+        np.testing.assert_allclose(stacked, single, rtol=0, atol=1e-14 * np.abs(single).max())
+    with pytest.raises(ValueError, match="wavenumber"):
+        simulate_gust_response(PROP, np.zeros((2, 4)), 0.0, t)
+
+
 def test_small_in_plane_wavenumber_reduces_to_point_approximation():
     # k_a = 0: only n = 0 survives (J_n(0) = delta_n0), so the lines are the point matrix
     lines = propeller_transfer_lines(PROP, [0.2, 0.0, 0.0])
@@ -400,11 +415,9 @@ def test_variance_against_monte_carlo_random_fourier_modes():
     modes = random_fourier_modes(n_modes, sig, ell, k_max, rng)
     fraction = modes.energy_fraction
     theta = 2 * np.pi * np.arange(192) / 192      # > 2 (2 pi k_max + 25): no line aliases
-    terms = np.empty((n_modes, 6))
-    for n in range(n_modes):
-        z = np.einsum("rjt,j->rt", simulate_gust_response(prop, modes.wavevector[n], 0.0,
-                                                          theta), modes.direction[n])
-        terms[n] = 0.5 * 6 * sig**2 * fraction * np.mean(np.abs(z) ** 2, axis=-1)
+    z = np.einsum("nrjt,nj->nrt", simulate_gust_response(prop, modes.wavevector, 0.0, theta),
+                  modes.direction)
+    terms = 0.5 * 6 * sig**2 * fraction * np.mean(np.abs(z) ** 2, axis=-1)
     mc, err = terms.mean(axis=0), terms.std(axis=0) / np.sqrt(n_modes)
     for r in (0, 2, 3, 5):                       # X, Z, L, N
         # 3 standard errors; the small scales beyond k_max bias the estimate low by much less
