@@ -7,6 +7,12 @@ BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 BUILD := build
 CHAPTERS := $(sort $(wildcard chapters/*.md))
+# One BLAS thread per process (kernels, pytest workers). The library's linear algebra is on
+# small matrices, where OpenBLAS's second thread only waits on the first; with the machine
+# busy (make test runs two pytest workers beside a kernel) the waiting made small LAPACK calls
+# 20 times slower (scipy.linalg.expm of 3001 2x2 matrices: 0.05 s with one thread, 0.9-2.2 s
+# with two, at a load average of 4 on two cores). The chapters print the same numbers.
+export OPENBLAS_NUM_THREADS ?= 1
 
 .PHONY: help venv book test preflight unit nbval browser lab lab-drag bench lint canonical clean
 
