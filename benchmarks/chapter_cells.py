@@ -5,7 +5,9 @@ The chapter is executed exactly as the book build and ``make bench`` execute it
 no ``MPLBACKEND``), and each code cell's time is read from the timestamps nbclient records in
 the cell's ``metadata.execution`` (from the kernel's ``execute_input`` to its
 ``execute_reply``). What the cells do not account for of the whole wall time is the kernel's
-start and shutdown and nbclient's own work.
+start and shutdown and nbclient's own work. The kernel's CPU time (user + system, all its
+threads, read once it has exited) is printed too: on a shared machine it is the steadier
+figure.
 
 Usage: ``python benchmarks/chapter_cells.py [--top N] [--repeat R] chapters/NN-name.md ...``
 (with ``--repeat``, each cell's best time over R executions; the total is the best total).
@@ -29,17 +31,21 @@ def _stamp(value: str) -> datetime:
 
 
 def cell_times(chapter: Path, out: Path | None = None
-               ) -> tuple[float, list[tuple[int, int, float, str]]]:
-    """Wall seconds of the whole execution, and (index, source line, seconds, first line) per
-    code cell in order; the line is where the cell starts in the MyST file (0 if unknown).
-    The executed notebook is written to ``out`` if given."""
+               ) -> tuple[float, float, list[tuple[int, int, float, str]]]:
+    """Wall seconds of the whole execution, the kernel's CPU seconds, and (index, source line,
+    seconds, first line) per code cell in order; the line is where the cell starts in the
+    MyST file (0 if unknown). The executed notebook is written to ``out`` if given."""
     from book import tooling
 
     saved = os.environ.pop("MPLBACKEND", None)
     try:
+        before = os.times()
         t0 = time.perf_counter()
         nb = tooling.execute(Path(chapter).resolve(), out)
         wall = time.perf_counter() - t0
+        after = os.times()   # the kernel is a child process, reaped at its shutdown
+        cpu = (after.children_user - before.children_user
+               + after.children_system - before.children_system)
     finally:
         if saved is not None:
             os.environ["MPLBACKEND"] = saved
@@ -53,7 +59,7 @@ def cell_times(chapter: Path, out: Path | None = None
         head = next((line for line in cell.source.splitlines()
                      if line.strip() and not line.startswith("#")), "")
         rows.append((index, lines[index] if index < len(lines) else 0, seconds, head[:60]))
-    return wall, rows
+    return wall, cpu, rows
 
 
 def _cell_lines(chapter: Path) -> list[int]:
@@ -71,11 +77,11 @@ def main(argv=None) -> int:
                         help="folder for the executed notebooks (SAVE/<stem>-<run>.ipynb)")
     args = parser.parse_args(argv)
     for chapter in args.chapters:
-        best_wall, best = float("inf"), None
+        best_wall, best_cpu, best = float("inf"), float("inf"), None
         for run in range(args.repeat):
             out = None if args.save is None else args.save / f"{chapter.stem}-{run}.ipynb"
-            wall, rows = cell_times(chapter, out)
-            best_wall = min(best_wall, wall)
+            wall, cpu, rows = cell_times(chapter, out)
+            best_wall, best_cpu = min(best_wall, wall), min(best_cpu, cpu)
             best = rows if best is None else [
                 (i, line, min(s, b[2]), head)
                 for (i, line, s, head), b in zip(rows, best, strict=True)]
@@ -83,7 +89,8 @@ def main(argv=None) -> int:
         load = ", ".join(f"{x:.2f}" for x in os.getloadavg())
         print(f"\n{chapter.stem}: {best_wall:.1f} s wall (best of {args.repeat}), "
               f"{cells:.1f} s in {len(best)} code cells, "
-              f"{best_wall - cells:.1f} s kernel start/shutdown and client; load {load}")
+              f"{best_wall - cells:.1f} s kernel start/shutdown and client; kernel CPU "
+              f"{best_cpu:.1f} s; load {load}")
         print(f"{'cell':>4s} {'line':>5s} {'seconds':>8s}  first line")
         for index, line, seconds, head in sorted(best, key=lambda r: -r[2])[:args.top]:
             print(f"{index:4d} {line:5d} {seconds:8.2f}  {head}")
