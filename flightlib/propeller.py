@@ -614,11 +614,13 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
             continue
         kx, ky, kz = (k[:, i, None, None] for i in range(3))
         phase = np.exp(1j * (2 * np.pi * (kx * x + ky * y + kz * z) + f_i * t1))  # (n, q, t)
-        # the same sum over the radial nodes q, as one matrix product per time t:
-        # (t, 18, q) @ (t, q, n) -> (t, 18, n)
-        ht = np.moveaxis(h, -1, 0).reshape(t1.size, 18, -1)
-        pt = np.moveaxis(phase * wq[:, None], 0, -1).transpose(1, 0, 2)
-        out += np.moveaxis(ht @ pt, (0, 2), (-1, 0)).reshape(k.shape[0], 6, 3, t1.size)
+        # the same sum over the radial nodes q, the real kernel times the real and imaginary
+        # parts of the weighted phase (einsum's own loops: as fast as a batched matrix product
+        # here, and it never waits on a second BLAS thread)
+        hf = h.reshape(18, -1, t1.size)                                 # (18, q, t)
+        pw = phase * wq[:, None]
+        out += (np.einsum("fqt,nqt->nft", hf, pw.real)
+                + 1j * np.einsum("fqt,nqt->nft", hf, pw.imag)).reshape(out.shape)
     return out
 
 
