@@ -19,8 +19,10 @@ image, see `LiveFigure`). From these, per explorer:
   explorer on a loaded machine, 3 late and 519 ms), and whether any image showing another
   value came after it (a stale frame replayed);
 * kernel figures per draft, read from the explorer's `LiveFigure` afterwards: CPU seconds
-  (compute, draw, JPEG), wall-clock seconds, and the wait from one draft handed to the comm
-  to the next value's arrival (the round trip through the server and the page).
+  (compute, draw, JPEG) and their split into the update (compute and draw), the image (the
+  blitted render and its JPEG) and the message, wall-clock seconds, and the wait from one
+  draft handed to the comm to the next value's arrival (the round trip through the server
+  and the page).
 
 ``main()`` prints the table (``make bench``); ``tests/test_lab_drag.py`` runs the same
 session and asserts only that each explorer showed a frame and settled on the released value,
@@ -152,7 +154,8 @@ def _matches(value: float, unencoded: float, kind: str) -> bool:
 def analyse(probe: dict, kind: str, index: int, kernel: dict | None = None) -> dict:
     """Figures of one drag from the page's records (see the module docstring); ``kind`` is
     the dragged control's kind, ``index`` its place in `LiveFigure.caption`, ``kernel`` the
-    LiveFigure's own records (``draft_cpu_s``, ``draft_wall_s``, ``wait_s``), if read."""
+    LiveFigure's own records (``draft_cpu_s``, ``draft_wall_s``, ``wait_s``,
+    ``draft_split_s``), if read."""
     from flightlib.explorers import LiveFigure
 
     kernel = kernel or {}
@@ -206,6 +209,11 @@ def analyse(probe: dict, kind: str, index: int, kernel: dict | None = None) -> d
         "frames_before_release": before_release,
         "cpu_ms": median_ms("draft_cpu_s"), "kernel_ms": median_ms("draft_wall_s"),
         "wait_ms": median_ms("wait_s"),
+        # medians of the draft's CPU parts: update (compute + draw), image (render + JPEG),
+        # message (the widget's state sent)
+        "split_ms": [1e3 * statistics.median(part)
+                     for part in zip(*kernel["draft_split_s"], strict=True)]
+        if kernel.get("draft_split_s") else [float("nan")] * 3,
     }
 
 
@@ -233,7 +241,8 @@ KERNEL_CPU = """
 import json as _json, gc as _gc
 from flightlib.explorers import LiveFigure as _LF
 _live = [o for o in _gc.get_objects() if isinstance(o, _LF)]
-print(_json.dumps({k: getattr(_live[-1], k) for k in ("draft_cpu_s", "draft_wall_s", "wait_s")}
+print(_json.dumps({k: getattr(_live[-1], k) for k in ("draft_cpu_s", "draft_wall_s", "wait_s",
+                                                     "draft_split_s")}
                   if _live else {}))
 """
 
@@ -347,17 +356,21 @@ def table(records: list[dict]) -> str:
     from a draft handed to the comm to the next value's arrival (the round trip through the
     server and the page, when the kernel is free); ``settle ms``: from the release to the
     first image of the released value; ``late``: images of older values that came between
-    the last input and it (at most one, the frame in flight, is within one update)."""
+    the last input and it (at most one, the frame in flight, is within one update);
+    ``upd/img/msg``: the CPU ms of a draft split into the update (compute and draw), the
+    image (render and JPEG) and the message."""
     head = (f"{'explorer':24s} {'slider':10s} {'inputs':>6s} {'frames':>6s} {'fps':>5s} "
-            f"{'lag ms':>6s} {'settle ms':>9s} {'CPU ms':>6s} {'kernel ms':>9s} "
-            f"{'wait ms':>7s} {'late':>4s}  replay  verdict")
+            f"{'lag ms':>6s} {'settle ms':>9s} {'CPU ms':>6s} {'upd/img/msg':>14s} "
+            f"{'kernel ms':>9s} {'wait ms':>7s} {'late':>4s}  replay  verdict")
     lines = [head]
     for r in records:
         ok = r["fps"] >= 8 and r["lag_ms"] < 100
         settle = "never" if r["settle_ms"] is None else f"{r['settle_ms']:.0f}"
+        split = "/".join(f"{x:.1f}" for x in r.get("split_ms", [float("nan")] * 3))
         lines.append(f"{r['explorer']:24s} {r['control']:10s} {r['inputs']:6d} "
                      f"{r['distinct']:6d} {r['fps']:5.1f} {r['lag_ms']:6.0f} {settle:>9s} "
-                     f"{r['cpu_ms']:6.1f} {r['kernel_ms']:9.1f} {r['wait_ms']:7.1f} "
+                     f"{r['cpu_ms']:6.1f} {split:>14s} {r['kernel_ms']:9.1f} "
+                     f"{r['wait_ms']:7.1f} "
                      f"{r['frames_before_release']:4d}  "
                      f"{'YES' if r['stale_replay'] else 'no':6s}  "
                      f"{'ok' if ok else 'UNDER'}")

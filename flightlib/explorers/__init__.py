@@ -704,6 +704,10 @@ class LiveFigure:
     wait_s : list of float
         Wall-clock seconds from each draft handed to the comm to the next change, while the
         sliders move (the round trip through the page: the kernel is free meanwhile).
+    draft_split_s : list of tuple
+        CPU seconds of each draft in its three parts: ``update`` (compute and draw), the
+        image (the blitted render and its JPEG) and the message (the widget's state sent
+        to the page).
     """
 
     #: Seconds without a change after which a draft is redrawn in full (the rest delay).
@@ -725,6 +729,7 @@ class LiveFigure:
         self.draft_cpu_s: list[float] = []
         self.draft_wall_s: list[float] = []
         self.wait_s: list[float] = []
+        self.draft_split_s: list[tuple[float, float, float]] = []
         self._sent_at = None          # perf_counter when the last draft was handed over
         self._scheduled = False      # a redraw is scheduled on the event loop
         self._drew_this_turn = False  # a draft was drawn in this turn of the event loop
@@ -789,7 +794,9 @@ class LiveFigure:
         explorer.drafting = draft
         try:
             explorer.update(**values)
+            c1 = time.process_time()
             image = explorer.jpeg() if draft else explorer.png(full=True)
+            c2 = time.process_time()
         finally:
             explorer.drafting = False
         from urllib.parse import quote
@@ -805,6 +812,7 @@ class LiveFigure:
         self.cpu_s.append(time.process_time() - c0)
         if draft:
             self.draft_cpu_s.append(self.cpu_s[-1])
+            self.draft_split_s.append((c1 - c0, c2 - c1, self.cpu_s[-1] - (c2 - c0)))
             self._sent_at = time.perf_counter()
             self.draft_wall_s.append(self._sent_at - w0)
 
