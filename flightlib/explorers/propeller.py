@@ -73,30 +73,48 @@ class PropellerGustExplorer(Explorer):
         self.info = self.strip_text(1)
 
     def _propeller(self, J, blades):
-        """The propeller and its azimuth harmonics, which depend on J and B only: kept for
-        the last pair, so that a drag of the gust's wavelength or direction skips them (they
-        are two fifths of an update)."""
+        """The propeller, its azimuth harmonics and the point approximation's |Z_w|, which
+        depend on J and B only: kept for the last pair, so that a drag of the gust's
+        wavelength or direction skips them (they are two fifths of an update)."""
         key = (float(J), int(blades))
         if getattr(self, "_propeller_key", None) != key:
             prop = pr.generic_three_blade(blades=int(blades), advance_ratio=float(J) / math.pi)
-            self._propeller_value = (prop, pr.azimuth_harmonics(prop))
+            harmonics = pr.azimuth_harmonics(prop)
+            l, h = harmonics                   # point approximation, p = 0: B int h^0 d eta
+            point = prop.blades * abs(np.sum(h[2, 2, list(l).index(0)] * prop.nodes[1]))
+            self._propeller_value = (prop, harmonics, point)
             self._propeller_key = key
         return self._propeller_value
+
+    def _harmonic_phases(self, p):
+        """exp(j p t) on the history's time grid, shape (len(t), len(p)), for the harmonics
+        p = B q of a set of lines; kept per set (a drag of the wavelength meets a handful, as
+        the number of lines above rounding level grows with k_a)."""
+        key = (int(p[0]), int(p[-1]), p.size)
+        cache = self.__dict__.setdefault("_phases", {})
+        if key not in cache:
+            if len(cache) >= 32:
+                cache.pop(next(iter(cache)))
+            cache[key] = np.exp(1j * np.outer(self.t, p))
+        return cache[key]
 
     def compute(self, wavelength, psi, J, blades):
         lam_w = float(wavelength)
         if not lam_w > 0:
             raise ValueError(f"wavelength must be positive, got {wavelength}")
-        prop, harmonics = self._propeller(J, blades)
+        prop, harmonics, point = self._propeller(J, blades)
         a = math.radians(float(psi))
         k = np.array([math.cos(a), 0.0, math.sin(a)]) / lam_w            # cycles per radius
         lines = pr.propeller_transfer_lines(prop, k, 0.0, harmonics=harmonics)
         Zw = lines.amplitude[2, 2]                                         # Z from w'
-        # real gust cos(2 pi k.r') = (e^{+} + e^{-})/2; a real kernel maps e^{-} to the conjugate
-        series = np.real(np.exp(1j * np.outer(self.t, lines.f_o)) @ Zw)
+        # real gust cos(2 pi k.r') = (e^{+} + e^{-})/2; a real kernel maps e^{-} to the
+        # conjugate. exp(j f_o t) = exp(j f_eff t) exp(j p t), the second factor kept per set
+        # of harmonics. The sum over the lines is an einsum, not a matrix product: numpy's
+        # matrix-vector product goes to OpenBLAS, whose second thread, woken for it, then
+        # spins for tens of milliseconds on the other core (the browser's, during a drag)
+        phases = np.einsum("tp,p->t", self._harmonic_phases(lines.p), Zw)
+        series = np.real(np.exp(1j * lines.f_eff * self.t) * phases)
         sim = np.real(pr.simulate_gust_response(prop, k, 0.0, self.t_sim)[2, 2])
-        l, h = harmonics                       # point approximation, p = 0: B int h^0 d eta
-        point = prop.blades * abs(h[2, 2, list(l).index(0)] @ prop.nodes[1])
         return {"f": lines.f_o, "p": lines.p, "amp": np.abs(Zw), "series": series, "sim": sim,
                 "point": point, "f_eff": lines.f_eff, "k_a": lines.k_a, "B": prop.blades}
 
