@@ -231,3 +231,41 @@ def test_blitted_text_from_cached_glyphs_has_the_same_pixels(explorer):
         differ = np.any(cached != plain, axis=-1)
         assert not differ.any(), f"{int(differ.sum())} pixels differ at {value}"
     assert explorer._glyphs.bitmaps, "no glyph was drawn from the cache"
+
+
+def test_glyph_cache_keeps_the_pixels_of_overlapping_glyphs():
+    """The glyph cache pastes a string's glyphs into one image where no two of them ink the
+    same pixel, and starts another image where they do; strings whose glyphs overlap (italic
+    and bold pairs, slashes, tight kerning), in several fonts, colours and alphas, moved to
+    other sub-pixel positions, keep exactly the pixels of matplotlib's own text drawing."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from flightlib.explorers import _GlyphCache
+
+    fig = Figure(figsize=(6.0, 3.0), dpi=100)
+    FigureCanvasAgg(fig)
+    strings = ["ffi AVAWAY Tyj", "///\\\\\\ ΛΛΛ", "rf fj gjq", "ω = 0.0123 rad/km",
+               "f_eff = 1.234, k_a = 0.567", "WAVE ζ σ Ψ", "xy" * 12]
+    texts = []
+    for k, s in enumerate(strings):
+        texts.append(fig.text(0.02 + 0.03 * k, 0.9 - 0.12 * k, s, fontsize=(17, 12, 11)[k % 3],
+                              family=("serif", "sans-serif", "monospace")[k % 3],
+                              style="italic" if k % 2 else "normal",
+                              weight="bold" if k % 3 == 1 else "normal",
+                              color=("k", "C0", "C3")[k % 3], alpha=0.6 if k == 4 else None))
+    cache = _GlyphCache()
+    assert cache.supported, "the glyph cache does not support this matplotlib"
+    for step in range(4):
+        for k, t in enumerate(texts):
+            x, y = t.get_position()
+            t.set_position((x + 0.0013 * (k + step), y + 0.0021 * step))  # new sub-pixels
+        fig.canvas.draw()
+        plain = np.asarray(fig.canvas.buffer_rgba()).copy()
+        with cache.installed(fig.canvas.get_renderer()):
+            fig.canvas.draw()
+        cached = np.asarray(fig.canvas.buffer_rgba())
+        differ = np.any(cached != plain, axis=-1)
+        assert not differ.any(), f"{int(differ.sum())} pixels differ at step {step}"
+    assert any(len(runs) > 1 for runs in cache.strings.values()), \
+        "no string had overlapping glyphs: the test did not exercise the second image"

@@ -17,6 +17,16 @@ in ``compute`` (pure: it calls flightlib and returns data) and moves the artists
 
 The chapter explorers live in submodules named after their chapter's library module
 (``flightlib.explorers.transforms``, ...); this package holds what they share.
+
+A frame of a drag should cost the kernel a few milliseconds of CPU: on a two-core machine the
+browser needs the other core meanwhile. Two things were seen to cost far more than their
+arithmetic. A numpy matrix product (``@``, ``dot``) goes to OpenBLAS, which for a
+matrix-vector product of a few thousand elements wakes its second thread; that thread then
+spins for tens of milliseconds after the call, and waits for a core when the machine is busy
+(10 ms for a 361 x 19 product, against 0.05 ms on one thread): write such sums as
+``np.einsum`` in ``compute``. And a text whose string changes at every frame is laid out
+glyph by glyph by matplotlib (some 40 us a glyph): keep what does not change in static
+texts, which the blitted background holds, and animate only the numbers.
 """
 
 from __future__ import annotations
@@ -24,6 +34,7 @@ from __future__ import annotations
 import itertools
 import re
 import time
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -60,6 +71,22 @@ def nice_limit(value: float, floor: float = 1e-12) -> float:
         if m * 10**exponent >= v * (1 - 1e-12):
             return float(m * 10**exponent)
     return float(10 ** (exponent + 1))
+
+
+@contextmanager
+def _rc_set(params: dict):
+    """``matplotlib.rc_context(params)`` for these keys alone: they are set, and their old
+    values put back on exit. ``rc_context`` copies and restores every rcParam (some three
+    hundred, validated), which took a sixth of a blitted redraw."""
+    import matplotlib
+
+    rc = matplotlib.rcParams
+    old = {k: rc[k] for k in params}
+    rc.update(params)
+    try:
+        yield
+    finally:
+        rc.update(old)
 
 
 @dataclass(frozen=True)
@@ -236,8 +263,6 @@ class Explorer:
         Returns ``None`` on success, or the message shown in the figure when the values are
         outside the model.
         """
-        import matplotlib
-
         unknown = set(values) - {c.name for c in self.controls}
         if unknown:
             raise TypeError(f"unknown control(s) {sorted(unknown)}; this explorer has "
@@ -247,7 +272,7 @@ class Explorer:
         try:
             with np.errstate(over="raise", divide="raise", invalid="raise", under="ignore"):
                 result = self.compute(**merged)
-            with matplotlib.rc_context(self.RC):  # a legend made in draw gets the RC sizes
+            with _rc_set(self.RC):  # a legend made in draw gets the RC sizes
                 self.draw(result)
         except MODEL_ERRORS as exc:
             self.message = f"No result at these settings:\n{exc}"
@@ -486,12 +511,19 @@ class _GlyphCache:
     (``RendererAgg._draw_text_glyphs_and_boxes``): each glyph is rendered at its position in
     1/64 pixel, and a glyph moved by whole pixels has the same bitmap moved by as many
     pixels, so the bitmap is kept per glyph, size and sub-pixel offset, and the layout per
-    string and font. Mathtext, rotated, non-antialiased text or text with font features or
-    a language falls back to the renderer's own ``draw_text``.
+    string and font. A string's glyphs are then pasted into as few images as keep the pixels
+    (`_compose`) and those are kept per string and sub-pixel placement, so that a string
+    drawn again costs one or two calls of the renderer instead of one per glyph. Mathtext,
+    rotated, non-antialiased text or text with font features or a language falls back to the
+    renderer's own ``draw_text``.
     """
 
-    #: entries kept before a cache is emptied (a glyph bitmap is a few hundred bytes)
+    #: glyph bitmaps or layouts kept before the caches are emptied (a bitmap is a few hundred
+    #: bytes)
     limit = 20000
+    #: strings' images kept before the caches are emptied (a line across the figure is some
+    #: 20 kB; a drag over a slider's hundred steps makes a hundred or two)
+    string_limit = 2000
 
     @staticmethod
     def _supported() -> bool:
@@ -509,6 +541,7 @@ class _GlyphCache:
     def __init__(self):
         self.layouts: dict = {}
         self.bitmaps: dict = {}
+        self.strings: dict = {}
         self.supported = self._supported()
 
     def installed(self, renderer):
@@ -535,38 +568,94 @@ class _GlyphCache:
         if not (plain and self.supported):
             return RendererAgg.draw_text(renderer, gc, x, y, s, prop, angle, ismath, mtext)
         from matplotlib.backends.backend_agg import get_hinting_flag
-        from matplotlib.ft2font import RenderMode
 
-        if len(self.bitmaps) > self.limit or len(self.layouts) > self.limit:
+        if (max(len(self.bitmaps), len(self.layouts)) > self.limit
+                or len(self.strings) > self.string_limit):
             self.layouts.clear()
             self.bitmaps.clear()
+            self.strings.clear()
         size = prop.get_size_in_points()
         flags = get_hinting_flag()
         lkey = (s, hash(prop), size, renderer.dpi, flags)
-        items = self.layouts.get(lkey)
-        if items is None:
+        layout = self.layouts.get(lkey)
+        if layout is None:
             font = renderer._prepare_font(prop)
-            items = [(item.ft_object, item.glyph_index, item.x, item.y)
-                     for item in font._layout(s, flags=flags)]
-            self.layouts[lkey] = items
+            items = font._layout(s, flags=flags)
+            layout = ([(item.ft_object, item.glyph_index) for item in items],
+                      np.array([item.x for item in items], float),
+                      np.array([item.y for item in items], float))
+            self.layouts[lkey] = layout
+        glyphs, dx, dy = layout
+        if not glyphs:
+            return None
         height = renderer.height
+        # the pen positions in 26.6 fixed point, as _draw_text_glyphs_and_boxes sets them
+        # (round(0x40 * (x + dx)): the same double arithmetic, rounded half to even)
+        px = np.rint(0x40 * (x + dx)).astype(np.int64)
+        py = np.rint(0x40 * (height - y + dy)).astype(np.int64)
+        ox, oy = int(px[0]) >> 6, int(py[0]) >> 6      # the string's whole-pixel origin
+        px -= ox << 6
+        py -= oy << 6
+        skey = (lkey, px.tobytes(), py.tobytes())
+        runs = self.strings.get(skey)
+        if runs is None:
+            runs = self._compose(glyphs, px.tolist(), py.tolist(), size, renderer.dpi, flags)
+            self.strings[skey] = runs
         draw = renderer._renderer.draw_text_image
-        for font, glyph, dx, dy in items:
-            # the pen position in 26.6 fixed point, as _draw_text_glyphs_and_boxes sets it
-            px, py = round(0x40 * (x + dx)), round(0x40 * (height - y + dy))
-            bkey = (id(font), glyph, size, renderer.dpi, flags, px & 0x3F, py & 0x3F)
-            hit = self.bitmaps.get(bkey)
-            if hit is None:
-                font.set_size(size, renderer.dpi)
-                font._set_transform(_IDENTITY_16_16, [px & 0x3F, py & 0x3F])
-                bitmap = font._render_glyph(glyph, flags, RenderMode.NORMAL)
-                hit = (bitmap.buffer.copy(), bitmap.left, bitmap.top, font)
-                self.bitmaps[bkey] = hit    # font kept alive with it, so its id stays unique
-            buffer, left, top, _ = hit
+        for image, row, col in runs:
             # draw_text_image's y is downwards & the bitmap bottom side
-            draw(buffer, left + (px >> 6), int(height) - (top + (py >> 6)) + buffer.shape[0],
-                 0, gc)
+            draw(image, col + ox, int(height) - oy + row + image.shape[0], 0, gc)
         return None
+
+    def _bitmap(self, font, glyph, size, dpi, flags, fx, fy):
+        """A glyph's bitmap rendered at the sub-pixel pen offset (fx, fy) [1/64 px]:
+        (buffer, left, top), kept."""
+        from matplotlib.ft2font import RenderMode
+
+        bkey = (id(font), glyph, size, dpi, flags, fx, fy)
+        hit = self.bitmaps.get(bkey)
+        if hit is None:
+            font.set_size(size, dpi)
+            font._set_transform(_IDENTITY_16_16, [fx, fy])
+            bitmap = font._render_glyph(glyph, flags, RenderMode.NORMAL)
+            hit = (bitmap.buffer.copy(), bitmap.left, bitmap.top, font)
+            self.bitmaps[bkey] = hit    # font kept alive with it, so its id stays unique
+        return hit
+
+    def _compose(self, glyphs, px, py, size, dpi, flags) -> list:
+        """A string's glyph bitmaps pasted into as few images as keep the pixels: a run of
+        glyphs none of whose inked pixels overlap is one image (a pixel then gets one blend
+        with the coverage it would get from its one glyph, and blending a zero coverage
+        leaves a pixel as it is), and a glyph that inks a pixel of the run starts the next
+        run, so that overlapping glyphs are blended one after the other, in the string's
+        order, as matplotlib draws them. Returns [(image, top row, left column)], relative to
+        the string's whole-pixel origin (canvas rows downwards)."""
+        placed = []
+        for (font, glyph), x, y in zip(glyphs, px, py, strict=True):
+            buffer, left, top, _ = self._bitmap(font, glyph, size, dpi, flags, x & 0x3F,
+                                                y & 0x3F)
+            if buffer.size:
+                placed.append((buffer, -(top + (y >> 6)), left + (x >> 6)))
+        if not placed:
+            return []
+        row0 = min(r for _, r, _ in placed)
+        col0 = min(c for _, _, c in placed)
+        rows = max(r + b.shape[0] for b, r, _ in placed) - row0
+        cols = max(c + b.shape[1] for b, _, c in placed) - col0
+        runs, canvas, box = [], None, None
+        for buffer, r, c in placed:
+            h, w = buffer.shape
+            r, c = r - row0, c - col0
+            if canvas is not None and np.minimum(canvas[r:r + h, c:c + w], buffer).any():
+                runs.append((canvas, box))
+                canvas = None
+            if canvas is None:
+                canvas, box = np.zeros((rows, cols), np.uint8), [r, c, r + h, c + w]
+            np.maximum(canvas[r:r + h, c:c + w], buffer, out=canvas[r:r + h, c:c + w])
+            box = [min(box[0], r), min(box[1], c), max(box[2], r + h), max(box[3], c + w)]
+        runs.append((canvas, box))
+        return [(np.ascontiguousarray(image[r0:r1, c0:c1]), r0 + row0, c0 + col0)
+                for image, (r0, c0, r1, c1) in runs]
 
 
 def _plain(text: str) -> str:
