@@ -116,11 +116,41 @@ class WindModelExplorer(Explorer):
         for ax in self.axes:          # minor ticks on log axes cost most of a redraw
             ax.minorticks_off()
         ax3.set_xticks(sizes, [str(n) for n in sizes])
-        self.t_h = self.strip_text(1)
+        self._readout(fig)
+
+    #: The readout line: (clause, widest value) for the left and the middle panel; each value
+    #: follows its clause and is the only part redrawn at a frame (matplotlib lays a new
+    #: string out glyph by glyph, a third of a blitted frame for the whole line).
+    READOUT = (("left: at the grey line of the middle panel, h =", "19.0 km"),
+               ("middle: at the grey line on the left, ω =", "0.0123 rad/km"))
+
+    def _readout(self, fig):
+        """The clauses of `READOUT` along the bottom (static, in the blitted background) and
+        the texts of the two values after them (``t_h``, ``t_w``), in the same monospace."""
+        first = self.strip_text(1)
+        renderer = fig.canvas.get_renderer()
+        font = {"fontsize": first.get_fontsize(), "family": "monospace", "ha": "left",
+                "va": "bottom"}
+        x, y = first.get_position()
+        width = fig.bbox.width
+        space = first.get_fontsize() * 0.6 * fig.dpi / 72 / width   # a monospace advance
+        self.readout, values = [], []
+        for k, (clause, widest) in enumerate(self.READOUT):
+            text = first if k == 0 else fig.text(x, y, "", **font)
+            text.set_text(clause)
+            text.set_in_layout(False)
+            end = text.get_window_extent(renderer).x1 / width
+            value = fig.text(end + space, y, widest, **font)
+            value.set_in_layout(False)
+            self.readout.append(text)
+            values.append(value)
+            # the next clause starts three spaces after this one's widest value
+            x = value.get_window_extent(renderer).x1 / width + 3 * space
+        self.t_h, self.t_w = values
 
     def animated_artists(self):
         return [self.l_sys_w, self.l_frz_w, self.v_w, self.l_sys_h, self.l_frz_h, self.v_h,
-                self.l_err, self.t_h]
+                self.l_err, self.t_h, self.t_w]
 
     def compute(self, altitude, omega):
         i = altitude_index(altitude)
@@ -143,5 +173,5 @@ class WindModelExplorer(Explorer):
         self.l_frz_h.set_ydata(r["frz_h"])
         self.v_h.set_xdata([r["h"], r["h"]])
         self.l_err.set_ydata(r["err"])
-        self.t_h.set_text(f"left: at h = {r['h']:.1f} km (grey line in the middle panel)   "
-                          f"middle: at ω = {r['omega']:.3g} rad/km (grey line on the left)")
+        self.t_h.set_text(f"{r['h']:.1f} km")
+        self.t_w.set_text(f"{r['omega']:.3g} rad/km")
