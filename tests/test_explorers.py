@@ -108,7 +108,10 @@ def test_live_figure_draws_each_change_at_once_outside_an_event_loop(explorer):
     slider.value = value
     assert live.frames == frames + 1
     assert f"{control.label} = " in live.shown
-    assert live.image.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert live.image.format == "url"
+    assert bytes(live.image.value).startswith(b"data:image/png;base64,")
+    kind, data = live.picture
+    assert kind == "png" and data[:8] == b"\x89PNG\r\n\x1a\n"
     assert any(k.startswith("flightlib-shows:") for k in live.image._dom_classes)
 
 
@@ -129,13 +132,13 @@ def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
         loop = asyncio.get_running_loop()
         frames = live.frames
         slider.value = burst[0]
-        first = (live.frames - frames, live.image.format, live.shown)
+        first = (live.frames - frames, live.picture[0], live.shown)
         for value in burst[1:]:
             slider.value = value
         coalesced = live.frames - frames
         await asyncio.sleep(0)          # the one scheduled redraw runs
         await asyncio.sleep(0.01)
-        draft, shown_draft, draft_format = live.frames, live.shown, live.image.format
+        draft, shown_draft, draft_format = live.frames, live.shown, live.picture[0]
         # the rest frame is due settle_s after the last change, not the first
         due = live._settle_timer.when() - loop.time()
         await asyncio.sleep(live.settle_s + 0.2)
@@ -148,7 +151,8 @@ def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
     assert draft == frames + 2, f"{draft - frames} drafts for a burst of {len(burst)} changes"
     assert 0.0 < due <= live.settle_s
     assert live.frames == draft + 1, "no full frame once the slider rested"
-    assert (draft_format, live.image.format) == ("jpeg", "png")
+    assert (draft_format, live.picture[0]) == ("jpeg", "png")
+    assert live.picture[1][:3] == b"\x89PN"
     expected = live.caption({control.name: slider.value})
     assert shown_draft == live.shown == expected
 
@@ -198,7 +202,9 @@ def test_live_figure_at_rest_is_the_static_sweep_frame(explorer):
     sweep = _pixels(base64.b64decode(re.sub(r"[\\\s]", "", match.group(1))))
     box = explorer.widget()
     box.live.sliders[control.name].value = value
-    live = _pixels(box.live.image.value)
+    kind, data = box.live.picture
+    assert kind == "png"
+    live = _pixels(data)
     assert sweep.shape == live.shape
     height = live.shape[0]
     title = explorer._sweep_title

@@ -775,9 +775,13 @@ class LiveFigure:
     Attributes
     ----------
     image : ipywidgets.Image
-        The figure. Besides ``flightlib-live-figure``, its ``<img>`` carries the class
-        ``flightlib-shows:`` + the URL-quoted `shown`, set in the same message as the pixels,
-        so that a page can tell which values an image shows.
+        The figure, as a ``data:`` URL (``format="url"``, the value ``data:image/jpeg;base64,``
+        or ``data:image/png;base64,`` and the encoded bytes; `picture` decodes it): the page
+        decodes such an image in place, where the default, a Blob URL, goes through the
+        browser's blob registry first (measured in JupyterLab on two cores: the Blob URL's
+        image loaded some 10 ms later). Besides ``flightlib-live-figure``, its ``<img>``
+        carries the class ``flightlib-shows:`` + the URL-quoted `shown`, set in the same
+        message as the pixels, so that a page can tell which values an image shows.
     shown : str
         The control values of the current image, ``caption(values)``.
     frames : int
@@ -826,7 +830,7 @@ class LiveFigure:
         self._draft_shown = False
         self.latest = self._values()
         width, height = explorer.figure.canvas.get_width_height()
-        self.image = w.Image(format="png", width=width, height=height,
+        self.image = w.Image(format="url", width=width, height=height,
                              layout=w.Layout(max_width="100%", height="auto"))
         self._send(draft=False)
         for slider in self.sliders.values():
@@ -834,6 +838,15 @@ class LiveFigure:
 
     def _values(self) -> dict:
         return {name: slider.value for name, slider in self.sliders.items()}
+
+    @property
+    def picture(self) -> tuple[str, bytes]:
+        """The current image: its format (``"jpeg"`` for a draft, ``"png"`` at rest) and its
+        encoded bytes, decoded from `image`'s data URL."""
+        import base64
+
+        head, _, data = bytes(self.image.value).partition(b";base64,")
+        return head.removeprefix(b"data:image/").decode(), base64.b64decode(data)
 
     def caption(self, values: dict) -> str:
         """What the image at ``values`` shows: ``"label = value; ..."`` for every control, in
@@ -888,12 +901,14 @@ class LiveFigure:
             c2 = time.process_time()
         finally:
             explorer.drafting = False
+        import base64
         from urllib.parse import quote
 
         self.shown = self.caption(values)
+        url = b"data:image/%s;base64,%s" % (b"jpeg" if draft else b"png",
+                                            base64.b64encode(image))
         with self.image.hold_sync():  # one message: the pixels and what they show
-            self.image.format = "jpeg" if draft else "png"
-            self.image.value = image
+            self.image.value = url
             self.image._dom_classes = ("flightlib-live-figure",
                                        "flightlib-shows:" + quote(self.shown, safe=""))
         self._draft_shown = draft
