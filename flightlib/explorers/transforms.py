@@ -100,11 +100,17 @@ class PoleZeroExplorer(Explorer):
             line.set_ydata(values / r["scale"])
             line.set_label(name)
         # outside the axes, right of the curves: a legend box never covers one; made again
-        # only when its entries change (making one costs as much as drawing the curves)
-        entries = tuple(line.get_label() for line in [self.total, *self.terms])
+        # only when the curves it lists change (making one costs as much as drawing the
+        # curves), its texts set in place when only their names do (the pair's name holds
+        # its root, which moves at every frame of a drag)
+        shown = [line for line in [self.total, *self.terms] if line.get_visible()]
+        entries = tuple(id(line) for line in shown)
         if getattr(self, "_legend_entries", None) != entries:
             self.legend = self.ax_t.legend(loc="upper left", bbox_to_anchor=(1.01, 1.0),
                                            borderaxespad=0.0, fontsize=11)
             self._legend_entries = entries
+        else:
+            for text, line in zip(self.legend.get_texts(), shown, strict=True):
+                text.set_text(line.get_label())
         self.info.set_text(f"max |x| = {r['scale']:.3g}   x(0+) = {r['x0']:.3g}\n"
                            f"{r['verdict']}")
