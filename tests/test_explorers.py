@@ -108,7 +108,10 @@ def test_live_figure_draws_each_change_at_once_outside_an_event_loop(explorer):
     slider.value = value
     assert live.frames == frames + 1
     assert f"{control.label} = " in live.shown
-    assert live.image.value[:8] == b"\x89PNG\r\n\x1a\n"
+    assert live.image.format == "url"
+    assert bytes(live.image.value).startswith(b"data:image/png;base64,")
+    kind, data = live.picture
+    assert kind == "png" and data[:8] == b"\x89PNG\r\n\x1a\n"
     assert any(k.startswith("flightlib-shows:") for k in live.image._dom_classes)
 
 
@@ -129,13 +132,13 @@ def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
         loop = asyncio.get_running_loop()
         frames = live.frames
         slider.value = burst[0]
-        first = (live.frames - frames, live.image.format, live.shown)
+        first = (live.frames - frames, live.picture[0], live.shown)
         for value in burst[1:]:
             slider.value = value
         coalesced = live.frames - frames
         await asyncio.sleep(0)          # the one scheduled redraw runs
         await asyncio.sleep(0.01)
-        draft, shown_draft, draft_format = live.frames, live.shown, live.image.format
+        draft, shown_draft, draft_format = live.frames, live.shown, live.picture[0]
         # the rest frame is due settle_s after the last change, not the first
         due = live._settle_timer.when() - loop.time()
         await asyncio.sleep(live.settle_s + 0.2)
@@ -148,7 +151,8 @@ def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
     assert draft == frames + 2, f"{draft - frames} drafts for a burst of {len(burst)} changes"
     assert 0.0 < due <= live.settle_s
     assert live.frames == draft + 1, "no full frame once the slider rested"
-    assert (draft_format, live.image.format) == ("jpeg", "png")
+    assert (draft_format, live.picture[0]) == ("jpeg", "png")
+    assert live.picture[1][:3] == b"\x89PN"
     expected = live.caption({control.name: slider.value})
     assert shown_draft == live.shown == expected
 
@@ -198,7 +202,9 @@ def test_live_figure_at_rest_is_the_static_sweep_frame(explorer):
     sweep = _pixels(base64.b64decode(re.sub(r"[\\\s]", "", match.group(1))))
     box = explorer.widget()
     box.live.sliders[control.name].value = value
-    live = _pixels(box.live.image.value)
+    kind, data = box.live.picture
+    assert kind == "png"
+    live = _pixels(data)
     assert sweep.shape == live.shape
     height = live.shape[0]
     title = explorer._sweep_title
@@ -231,3 +237,41 @@ def test_blitted_text_from_cached_glyphs_has_the_same_pixels(explorer):
         differ = np.any(cached != plain, axis=-1)
         assert not differ.any(), f"{int(differ.sum())} pixels differ at {value}"
     assert explorer._glyphs.bitmaps, "no glyph was drawn from the cache"
+
+
+def test_glyph_cache_keeps_the_pixels_of_overlapping_glyphs():
+    """The glyph cache pastes a string's glyphs into one image where no two of them ink the
+    same pixel, and starts another image where they do; strings whose glyphs overlap (italic
+    and bold pairs, slashes, tight kerning), in several fonts, colours and alphas, moved to
+    other sub-pixel positions, keep exactly the pixels of matplotlib's own text drawing."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from flightlib.explorers import _GlyphCache
+
+    fig = Figure(figsize=(6.0, 3.0), dpi=100)
+    FigureCanvasAgg(fig)
+    strings = ["ffi AVAWAY Tyj", "///\\\\\\ ΛΛΛ", "rf fj gjq", "ω = 0.0123 rad/km",
+               "f_eff = 1.234, k_a = 0.567", "WAVE ζ σ Ψ", "xy" * 12]
+    texts = []
+    for k, s in enumerate(strings):
+        texts.append(fig.text(0.02 + 0.03 * k, 0.9 - 0.12 * k, s, fontsize=(17, 12, 11)[k % 3],
+                              family=("serif", "sans-serif", "monospace")[k % 3],
+                              style="italic" if k % 2 else "normal",
+                              weight="bold" if k % 3 == 1 else "normal",
+                              color=("k", "C0", "C3")[k % 3], alpha=0.6 if k == 4 else None))
+    cache = _GlyphCache()
+    assert cache.supported, "the glyph cache does not support this matplotlib"
+    for step in range(4):
+        for k, t in enumerate(texts):
+            x, y = t.get_position()
+            t.set_position((x + 0.0013 * (k + step), y + 0.0021 * step))  # new sub-pixels
+        fig.canvas.draw()
+        plain = np.asarray(fig.canvas.buffer_rgba()).copy()
+        with cache.installed(fig.canvas.get_renderer()):
+            fig.canvas.draw()
+        cached = np.asarray(fig.canvas.buffer_rgba())
+        differ = np.any(cached != plain, axis=-1)
+        assert not differ.any(), f"{int(differ.sum())} pixels differ at step {step}"
+    assert any(len(runs) > 1 for runs in cache.strings.values()), \
+        "no string had overlapping glyphs: the test did not exercise the second image"
