@@ -22,7 +22,6 @@ part (sections II.2, V) in `flightlib.adjoint`.
 
 from __future__ import annotations
 
-from bisect import bisect_right
 from dataclasses import dataclass
 from functools import cached_property, lru_cache
 
@@ -74,38 +73,6 @@ def as_shaping_filter(filt, name: str = "filt") -> ShapingFilter:
     return filt
 
 
-class _CubicPieces:
-    """A scipy ``PPoly`` (a ``CubicSpline`` or its derivative, any number of values per knot)
-    evaluated at one point in plain Python: an integrator's right-hand side asks for one
-    point at a time, where numpy's per-call overhead is most of the cost.
-
-    The arithmetic is PPoly's, in its order: the interval with x[i] <= x < x[i+1] (the first
-    or last one outside the knots, extrapolating), and the power sum
-    c[k-1] + c[k-2] s + c[k-3] s^2 + ... from the lowest order up with s = x - x[i], the powers
-    built by repeated multiplication. So the result is the spline's to the last bit;
-    tests/test_wind_models.py compares the two.
-    """
-
-    __slots__ = ("knots", "pieces")
-
-    def __init__(self, spline):
-        self.knots = spline.x.tolist()
-        # per interval, per value: the coefficients from the constant term up
-        self.pieces = [spline.c[::-1, i, :].T.tolist() for i in range(len(self.knots) - 1)]
-
-    def __call__(self, x: float) -> list:
-        i = min(max(bisect_right(self.knots, x) - 1, 0), len(self.knots) - 2)
-        s = x - self.knots[i]
-        out = []
-        for coefs in self.pieces[i]:
-            res, z = 0.0, 1.0
-            for c in coefs:
-                res = res + c * z
-                z *= s
-            out.append(res)
-        return out
-
-
 @dataclass(frozen=True, eq=False)
 class ShapingFilter:
     """Second-order wind shaping filter with altitude-varying coefficients (report eq. (2)).
@@ -155,22 +122,6 @@ class ShapingFilter:
         spline = CubicSpline(self.altitudes, values)
         return spline, spline.derivative()
 
-    @cached_property
-    def _pieces(self):
-        """The value and slope splines as `_CubicPieces`, for `_coefficients_at`."""
-        spline, slope = self._spline
-        return _CubicPieces(spline), _CubicPieces(slope)
-
-    def _coefficients_at(self, h: float) -> dict:
-        """`coefficients` at one altitude without numpy's per-call overhead (an integrator
-        asks for one altitude per step, tens of thousands of times in a run); the same
-        numbers as the vectorised spline to the last bit (see `_CubicPieces`)."""
-        values, slope = self._pieces
-        h = min(max(h, values.knots[0]), values.knots[-1])
-        out = dict(zip(("a0", "a1", "b0", "b1"), map(np.float64, values(h)), strict=True))
-        out["db1"] = np.float64(slope(h)[3])
-        return out
-
     def coefficients(self, h, *, check: bool = True) -> dict:
         """a0, a1, b0, b1 and db1/dh at altitude(s) ``h`` [km] (clamped to the knot range).
 
@@ -179,8 +130,6 @@ class ShapingFilter:
         """
         if as_flag(check, "check"):
             h = as_array(h, "h")
-        if isinstance(h, float) or (isinstance(h, np.ndarray) and h.ndim == 0):
-            return self._coefficients_at(float(h))
         hh = np.clip(np.asarray(h, dtype=float), self.altitudes[0], self.altitudes[-1])
         spline, slope = self._spline
         v = spline(hh)
@@ -195,11 +144,7 @@ class ShapingFilter:
         if as_flag(check, "check"):
             h = as_array(h, "h")
         c = self.coefficients(h, check=False)
-        if np.ndim(c["a0"]) == 0:               # one altitude: the integrators' case
-            return (np.array([[0.0, 1.0], [-c["a0"], -c["a1"]]]),
-                    np.array([c["b1"], c["b0"] - c["db1"] - c["a1"] * c["b1"]]))
-        shape = np.shape(c["a0"])
-        A = np.zeros(shape + (2, 2))
+        A = np.zeros(np.shape(c["a0"]) + (2, 2))
         A[..., 0, 1] = 1.0
         A[..., 1, 0] = -c["a0"]
         A[..., 1, 1] = -c["a1"]
@@ -752,10 +697,10 @@ def _integrate_b2(h, a0, a1, p21, q, b1):
     On sampled data B2 is kept where the equation is stable (a1 + B2/b1 >= a1/10); exact
     data never reach that limit."""
     m = h.size
-    curves = _CubicPieces(CubicSpline(h, np.stack([a0, a1, p21, q, b1], axis=-1)))
+    curves = CubicSpline(h, np.stack([a0, a1, p21, q, b1], axis=-1))
 
     def b2_of(s, p22):
-        a0s, a1s, p21s, qs, b1s = curves(float(s))
+        a0s, a1s, p21s, qs, b1s = curves(s).tolist()
         return a0s, a1s, p21s, max((qs - p22) / b1s, -0.9 * a1s * b1s)
 
     def rhs(s, z):

@@ -266,21 +266,3 @@ def test_fast_path_equals_the_checked_path(truth):
         f.coefficients(h, check=1)
     with pytest.raises(TypeError, match="wind"):
         wm.as_shaping_filter("a filter", "wind")
-
-
-def test_one_altitude_path_is_the_spline_to_the_last_bit(truth):
-    # An integrator asks for one altitude at a time, and gets the piecewise cubic evaluated in
-    # plain Python in PPoly's order of operations: the same numbers as the vectorised spline,
-    # exactly, inside the range, at every knot, at the ends and clamped outside.
-    f = truth[0]
-    rng = np.random.default_rng(3)
-    h = np.concatenate([rng.uniform(-1.0, 21.0, 500), f.altitudes,
-                        [np.nextafter(20.0, 0.0), np.nextafter(0.0, 1.0)]])
-    every = f.coefficients(h)
-    A_all, B_all = f.matrices(h)
-    for j, x in enumerate(h):
-        one = f.coefficients(float(x), check=False)
-        assert all(one[k] == every[k][j] for k in every)
-        assert type(one["a0"]) is np.float64
-        A, B = f.matrices(x, check=False)
-        assert np.array_equal(A, A_all[j]) and np.array_equal(B, B_all[j])
