@@ -13,6 +13,7 @@ from _timing import best_of
 
 from flightlib import adjoint as ad
 from flightlib import wind_models as wm
+from flightlib import wind_synthesis as ws
 
 
 def main():
@@ -44,7 +45,7 @@ def main():
     print(f"  ratio Monte Carlo / forward: {t_mc / t_fwd:.0f}")
     h = np.linspace(0.0, 20.0, 201)
     y = wm.simulate_profiles(wm.truth_filter(), h, 600, rng=1)
-    t_syn, _ = best_of(lambda: wm.synthesize_shaping_filter(y, h), repeat=3)
+    t_syn, _ = best_of(lambda: ws.synthesize_shaping_filter(y, h), repeat=3)
     print(f"  one method-1 synthesis (600 soundings, 201 altitudes): {t_syn * 1e3:.0f} ms")
 
 

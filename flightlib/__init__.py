@@ -18,9 +18,10 @@ One module per concept of the sources (the architecture is in the repository's
                       propeller gust transfer functions; system functions of variable-
                       parameter systems; Theodorsen's and Sears's unsteady functions
                       (Barlow 1970)
-``wind_models``, ``system_functions``, ``adjoint``
-                      nonstationary wind shaping filters, Zadeh's system function, the
-                      adjoint method for launch-vehicle loads (NASA/Hayes)
+``wind_models``, ``wind_synthesis``, ``system_functions``, ``adjoint``
+                      nonstationary wind shaping filters and their statistics; a filter
+                      identified from soundings (methods 1 and 2); Zadeh's system function;
+                      the adjoint method for launch-vehicle loads (NASA/Hayes)
 ``checks``            the chapters' check cells and the reproduction ledger
 ``plotting``          figure helpers; ``explorers`` the ipywidgets apps (one per chapter)
 

@@ -63,6 +63,7 @@ from flightlib import transforms as tr
 from flightlib import turbulence as tb
 from flightlib import variable_systems as vs
 from flightlib import wind_models as wm
+from flightlib import wind_synthesis as ws
 
 #: Modules whose public callables must all be in the table.
 VALIDATED_MODULES = [
@@ -79,6 +80,7 @@ VALIDATED_MODULES = [
     "flightlib.linear_systems",
     "flightlib.system_functions",
     "flightlib.wind_models",
+    "flightlib.wind_synthesis",
     "flightlib.adjoint",
     "flightlib.variable_systems",
     "flightlib.aerodynamics",
@@ -128,7 +130,7 @@ RESULT_TYPES = {
     rp.ProcessRecord, tb.RandomFourierModes, modes.Mode, modes.ModeShape,
     mode_sensitivity.EigenvalueSensitivity, mode_sensitivity.RootSweep, checks.Check,
     adm.FrequencyResponse, ls.Eigensystem, ls.ModalProperties, ls.ChainFactors,
-    wm.EnsembleStatistics, wm.Synthesis, ad.MonteCarloVariance, pr.BladeState,
+    ws.EnsembleStatistics, ws.Synthesis, ad.MonteCarloVariance, pr.BladeState,
     sf.WronskianGreenFunction, sf.StateSystemFunction, plotting.Block, plotting.Arrow,
     pr.TransferLines, pr.LoadSpectrum,
 }
@@ -138,7 +140,7 @@ NO_ARGUMENTS = {
     explorers.all_explorers,
     explorers.Explorer,   # abstract: its subclasses are driven by tests/test_explorers.py
     tr.laplace_table, aircraft.b747_longitudinal, aircraft.b747_lateral,
-    aircraft.vtol_hover_exercise_2_4, checks.ledger_dir, sf.table1, wm.appendix3_fit,
+    aircraft.vtol_hover_exercise_2_4, checks.ledger_dir, sf.table1, ws.appendix3_fit,
 }
 
 
@@ -554,29 +556,33 @@ add(wm.step_transitions, dict(filt=_truth, altitudes=_h_wm, rtol=1e-8),
 add(wm.simulate_profiles, dict(filt=_truth, altitudes=_h_wm, n=3, rng=1, mean=np.ones(5)),
     ndim={"altitudes": (1,), "mean": (1,)}, positive=("n",), matched=(("mean", "altitudes"),),
     allow={"rng": {"array"}})  # an int array seeds
+
+# ======================================================================================
+# flightlib.wind_synthesis (from soundings to a filter; small grids keep the fits fast)
+# ======================================================================================
 _h_syn = np.linspace(0.0, 20.0, 21)
 _y_syn = wm.simulate_profiles(_truth, _h_syn, 40, rng=1)
-add(wm.ensemble_statistics, dict(profiles=_y_syn, altitudes=_h_syn),
+add(ws.ensemble_statistics, dict(profiles=_y_syn, altitudes=_h_syn),
     ndim={"profiles": (2,), "altitudes": (1,)}, matched=(("profiles", "altitudes"),))
 _C_syn = wm.filter_covariance(_truth, _h_syn)
-add(wm.smooth_covariance, dict(covariance=_C_syn, altitudes=_h_syn, window_km=3.0, polyorder=3),
+add(ws.smooth_covariance, dict(covariance=_C_syn, altitudes=_h_syn, window_km=3.0, polyorder=3),
     ndim={"covariance": (2,), "altitudes": (1,)}, square=("covariance",),
     positive=("window_km", "polyorder"), matched=(("covariance", "altitudes"),))
-add(wm.synthesize_from_covariance,
+add(ws.synthesize_from_covariance,
     dict(covariance=_C_syn, altitudes=_h_syn, window_km=3.0, smooth_km=2.0, stable=True,
          iterate=True),
     ndim={"covariance": (2,), "altitudes": (1,)}, square=("covariance",),
     positive=("window_km", "smooth_km"), matched=(("covariance", "altitudes"),))
-add(wm.synthesize_shaping_filter,
+add(ws.synthesize_shaping_filter,
     dict(profiles=_y_syn, altitudes=_h_syn, smooth_window_km=1.5, window_km=5.0, smooth_km=3.0,
          iterate=False),
     ndim={"profiles": (2,), "altitudes": (1,)},
     positive=("smooth_window_km", "window_km", "smooth_km"),
     matched=(("profiles", "altitudes"),))
-add(wm.appendix3_functions,
+add(ws.appendix3_functions,
     dict(t=np.array([0.0, 1000.0, 9500.0]), base=np.e, rate=0.2, period=19000.0, bracket=0.06),
     ndim={"t": (0, 1)}, positive=("base", "period"))   # t [m] and rate of either sign
-add(wm.orthonormal_fit,
+add(ws.orthonormal_fit,
     dict(covariance=_C_syn, altitudes=_h_syn, h_range=np.array([4.0, 14.0]), step_km=2.0),
     ndim={"covariance": (2,), "altitudes": (1,), "h_range": (1,)}, square=("covariance",),
     positive=("step_km",), matched=(("covariance", "altitudes"),))

@@ -14,12 +14,8 @@ import numpy as np
 
 from .. import plotting
 from ..system_functions import frozen_transfer_function, system_function
-from ..wind_models import (
-    filter_variance,
-    simulate_profiles,
-    synthesize_shaping_filter,
-    truth_filter,
-)
+from ..wind_models import filter_variance, simulate_profiles, truth_filter
+from ..wind_synthesis import synthesize_shaping_filter
 from . import Control, Explorer
 
 __all__ = ["WindModelExplorer", "altitude_index", "synthesis_errors", "system_function_grid"]
