@@ -1,5 +1,5 @@
 """The combined vehicle-wind system and its statistics by the adjoint method (NASA/Hayes report
-sections II.1-II.4 and V; notes F.1, F.2, F.14).
+sections II.1-II.4 and V).
 
 A linear time-varying system driven by unit white noise w(t),
 
@@ -120,7 +120,7 @@ def _times(t, system, name="t", *, increasing=False):
 
 def variance_forward(system: TimeVaryingSystem, t, *, rtol: float = 1e-10,
                      state: bool = False):
-    """Output variance by the forward differential Lyapunov equation (notes F.1 (a)).
+    """Output variance by the forward differential Lyapunov equation (report section II.1).
 
     P' = A P + P A^T + B B^T, P(t0) = P0, integrated by `scipy.integrate.solve_ivp`;
     sigma^2(t) = c(t)^T P(t) c(t).
@@ -178,7 +178,7 @@ def _adjoint_run(system, t1, rtol, dense):
 
 
 def adjoint_weighting_function(system: TimeVaryingSystem, t1, t2, *, rtol: float = 1e-10):
-    """Weighting function W(t1, t2) for all t2 from one backward adjoint run (notes F.2).
+    """Weighting function W(t1, t2) for all t2 from one backward adjoint run (report section II.1).
 
     d lambda/dt2 = -A(t2)^T lambda, lambda(t1) = c(t1); W(t1, t2) = lambda(t2)^T B(t2).
 
@@ -232,7 +232,7 @@ def forward_weighting_function(system: TimeVaryingSystem, t2, t1, *, rtol: float
 
 
 def variance_adjoint(system: TimeVaryingSystem, t1, *, rtol: float = 1e-10) -> float:
-    """Output variance at t1 by the adjoint method (report section II.1, notes F.1 (c)).
+    """Output variance at t1 by the adjoint method (report section II.1).
 
     sigma^2(t1) = int_t0^t1 W(t1, t2)^2 dt2 + lambda(t0)^T P0 lambda(t0), the integral carried
     as an extra state of the single backward `solve_ivp` run of the adjoint equations.
@@ -273,7 +273,7 @@ class MonteCarloVariance:
 
 def variance_monte_carlo(system: TimeVaryingSystem, t_end, n_paths, rng=None, *,
                          dt: float = 0.1) -> MonteCarloVariance:
-    """Output variance by simulating ``n_paths`` noise paths (notes F.1 (d)).
+    """Output variance by simulating ``n_paths`` noise paths (the report's Monte Carlo baseline).
 
     Each step of length dt uses the transition and noise covariance of the system frozen at
     the step's midpoint (Van Loan's matrix exponential), so the discretization error is

@@ -1,5 +1,5 @@
 """Frozen transfer functions and Zadeh's system function of the wind model (NASA/Hayes report
-section IV; notes F.8-F.13).
+section IV).
 
 For a filter with altitude-varying coefficients the frozen transfer function H_f(j omega; h*)
 freezes the coefficients at h*; the system function H(j omega, h) is the transform of the

@@ -340,7 +340,7 @@ def output_by_route(kernel, w, dt, *, route: str) -> np.ndarray:
     return np.fft.ifft(Z) * n
 
 
-# -- the analytic periodic example of the notes (modulate, then filter) ----------------------
+# -- an analytic periodic example (modulate, then filter) -----------------------------------
 
 def modulated_filter_kernel(a, eps, Omega, dt, n_t, n_tau) -> np.ndarray:
     """Sampled kernel of "modulate by (1 + eps cos Omega t), then filter by e^{-a tau}".

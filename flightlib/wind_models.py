@@ -234,7 +234,7 @@ def step_transitions(filt: ShapingFilter, altitudes, *, rtol: float = 1e-10):
 
     For each interval [h_k, h_k+1] returns Phi_k = Phi(h_k+1, h_k) and
     Q_k = integral Phi(h_k+1, s) B B^T Phi^T ds (the differential Lyapunov equation from zero,
-    notes F.1), all intervals integrated together in one `scipy.integrate.solve_ivp` call.
+    report section II.1), all intervals integrated together in one `scipy.integrate.solve_ivp` call.
 
     Returns
     -------
@@ -294,7 +294,7 @@ def _state_covariance(filt, h):
 
 def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False):
     """Variance sigma^2(h) = P11(h) of the filter output, from the differential Lyapunov
-    equation P' = A P + P A^T + B B^T, P(0) = 0 (report section II.1, notes F.1).
+    equation P' = A P + P A^T + B B^T, P(0) = 0 (report section II.1).
 
     Parameters
     ----------

@@ -8,7 +8,7 @@ from flightlib import wind_models as wm
 
 
 def random_ltv(seed=3):
-    """A stable 3-state LTV system with smooth coefficients (notes F.1)."""
+    """A stable 3-state LTV system with smooth coefficients."""
     rng = np.random.default_rng(seed)
     A0, A1 = rng.normal(size=(3, 3)), rng.normal(size=(3, 3))
     b0, b1, c0 = rng.normal(size=3), rng.normal(size=3), rng.normal(size=3)
@@ -35,8 +35,8 @@ def test_scalar_closed_form():
 
 
 def test_adjoint_forward_and_weighting_functions_agree_for_a_random_ltv():
-    # Notes F.1 (a) vs (c) to 1e-6 (both integrated at rtol 1e-10), and F.2: the adjoint
-    # W(t1, .) equals the forward impulse responses W(., t2) sampled at t1 (1e-8).
+    # The forward Lyapunov route against the adjoint route to 1e-6 (both integrated at rtol
+    # 1e-10), and the adjoint W(t1, .) equals the forward impulse responses W(., t2) sampled at t1 (1e-8).
     s = random_ltv()
     t1 = 4.0
     assert ad.variance_adjoint(s, t1) == pytest.approx(ad.variance_forward(s, [t1])[0],
@@ -77,7 +77,7 @@ def test_change_of_variable_altitude_to_time():
 
 
 def test_deterministic_input_forward_equals_weighting_integral():
-    # Notes F.14: for a deterministic input u(t), y(t1) = int W(t1, t2) u(t2) dt2.
+    # Report section V: for a deterministic input u(t), y(t1) = int W(t1, t2) u(t2) dt2.
     from scipy.integrate import simpson, solve_ivp
 
     s = random_ltv()

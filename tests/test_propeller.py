@@ -134,7 +134,7 @@ def test_derivatives_against_sympy():
                      twist=[0.45, 0.45], lift_slope=5.7, drag=0.01, advance_ratio=0.3,
                      sears="none", n_radial=2)
     st_ = blade_state(prop)
-    # replace the solved inflow by exactly 0.3 to compare at the notes' point
+    # replace the solved inflow by exactly 0.3, the point of the symbolic derivatives
     st_ = type(st_)(st_.eta * 0 + 0.8, st_.weight, st_.sigma, st_.beta, st_.lam0 * 0 + 0.3,
                     st_.u_i)
     theta = np.array([0.0, 1.0])
@@ -143,7 +143,14 @@ def test_derivatives_against_sympy():
     Fn = float(sp.diff(F, nu).subs(point))
     Xu = float(-sp.diff(X, lam).subs(point))
     Xn = float(sp.diff(X, nu).subs(point))
-    assert Fu == pytest.approx(0.0439697426, rel=1e-9)   # notes E.3: central difference value
+    # the symbolic derivative against a central difference of F in lambda, step d: the
+    # difference's error is d^2 |F'| / 6 to leading order, plus rounding eps |F| / d
+    d = 1e-4
+    F_of = sp.lambdify(lam, F.subs({k: v for k, v in point.items() if k is not lam}))
+    Fu_cd = -(F_of(0.3 + d) - F_of(0.3 - d)) / (2 * d)
+    bound = (d**2 * abs(float(sp.diff(F, lam, 3).subs(point))) / 6
+             + np.finfo(float).eps * abs(float(F.subs(point))) / d)
+    assert abs(Fu - Fu_cd) <= 2 * bound      # 2: the next term of the error series, at most
     s, c = np.sin(theta), np.cos(theta)
     np.testing.assert_allclose(h[0], [[Xu] * 2, Xn * s, -Xn * c], rtol=1e-12)    # (38)-(40)
     np.testing.assert_allclose(h[1], [Fu * s, Fn * s * s, -Fn * c * s], rtol=1e-12, atol=1e-16)
@@ -286,7 +293,7 @@ def test_point_matrix_structure_and_two_blade_lines():
 
 
 def test_zero_frequency_normal_force_is_linear_in_thrust_axis_angle():
-    # §7.2.5 (lost), notes E.6: a gust w at alpha_T = 0 is the flow at alpha_T = -w/U, so
+    # §7.2.5 (lost): a gust w at alpha_T = 0 is the flow at alpha_T = -w/U, so
     # dZ/dalpha_T = -lambda Z_w and dN/dalpha_T = -lambda N_w (quasi-static)
     prop = PROP.replace(sears="none")
     _, A = point_lines(prop)
@@ -321,7 +328,7 @@ def test_spectra_scale_with_gust_intensity_squared():
 
 
 def test_full_spectrum_tends_to_point_approximation_for_large_scale():
-    # notes E.7 check (i): as L/R grows the variance goes over to the point value
+    # as L/R grows the variance goes over to the point value
     point = load_spectrum(PROP, [0.0], sigma=1.0, scale=30.0, point=True).variance
     gaps = []
     for scale in (3.0, 30.0, 300.0, 3000.0):
@@ -340,7 +347,7 @@ def test_full_spectrum_peaks_at_blade_frequencies_and_is_even():
     f = np.linspace(-7.5, 7.5, 301)               # step 0.05 shaft orders
     S = load_spectrum(PROP, f, sigma=1.0, scale=10.0)
     np.testing.assert_allclose(S.psd, S.psd[:, ::-1], rtol=1e-9)    # real system: even in f
-    # notes E.7 check (ii) asks for peaks at f = qB within one bin. The first (q = 1) is a cusp
+    # Peaks at f = qB within one bin. The first (q = 1) is a cusp
     # exactly there; the second is broad (its lines need J_4 and higher, i.e. k_a ~ 0.6/R, so
     # they spread over ~1 shaft order) and its maximum sits 0.2 above 6, pushed by the tail of
     # the q = 1 peak and by the u-(v, w) coupling term (odd in k_x). Assert 0.25 for q = 2.
@@ -397,7 +404,7 @@ def test_full_spectrum_against_brute_force_wavenumber_integral():
 
 @pytest.mark.slow
 def test_variance_against_monte_carlo_random_fourier_modes():
-    # notes E.7 check (iii): a seeded Monte Carlo of the time-domain route, independent of the
+    # a seeded Monte Carlo of the time-domain route, independent of the
     # series, the polar k-integral and the tensor algebra. The isotropic field is a sum of N
     # random Fourier modes: |k| drawn from E(k), direction uniform on the sphere, velocity
     # direction uniform in the plane normal to k (incompressible), amplitude^2 = 6 sigma^2 / N

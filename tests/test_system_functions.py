@@ -16,7 +16,7 @@ def constant_filter(a0=0.5, a1=1.2, b0=2.0, b1=0.7):
 
 
 def test_euler_closed_form_matches_the_system_function_ode():
-    # Report eqs. (23)-(24), notes F.10: quadrature/1F1 and the ODE dH/dt + (jw + a/t)H = 1
+    # Report eqs. (23)-(24): quadrature/1F1 and the ODE dH/dt + (jw + a/t)H = 1
     # agree; 1e-8 is the integrator's tolerance.
     w = np.array([0.1, 0.5, 2.0, 10.0])
     for a in (0.5, 1.0, 2.0):
@@ -38,7 +38,7 @@ def test_euler_closed_form_matches_quadrature_of_the_weighting_function():
 
 def test_report_eq24_and_frozen_function_high_frequency():
     # Eq. (24) and the causal form satisfy the same ODE and differ by the start-up term;
-    # the frozen 1/(jw + 1/t) approaches H as w grows: w^3 |H - H_f| -> 1/t^2 (notes F.10).
+    # the frozen 1/(jw + 1/t) approaches H as w grows: w^3 |H - H_f| -> 1/t^2.
     w, t = 50.0, 2.0
     H = sf.euler_system_function([w], t, 1.0, causal=False)[0]
     Hf = 1 / (1j * w + 1 / t)

@@ -18,7 +18,7 @@ from flightlib.variable_systems import (
 
 ROUTES = ("impulse", "time-varying", "impulse-spectrum", "frequency")
 
-# The analytic periodic example (notes E.1 check 2): a = 2 /s, eps = 0.6, period T = 1 s.
+# An analytic periodic example: a = 2 /s, eps = 0.6, period T = 1 s.
 A, EPS, T = 2.0, 0.6, 1.0
 OM = 2 * np.pi / T
 N = 100
@@ -53,7 +53,7 @@ def test_lti_bifrequency_response_is_diagonal():
 
 
 def test_periodic_time_varying_response_matches_closed_form():
-    # notes E.1 check 2: H(t, f) of the modulate-then-filter system
+    # H(t, f) of the modulate-then-filter system
     t = DT * np.arange(N)
     f = np.array([0.0, 0.5, 2.0, -1.5])
     H = time_varying_response(KERNEL, DT, f)
@@ -87,7 +87,7 @@ def test_eq11_and_eq12_give_the_same_lines_and_the_closed_form_weights():
 
 
 def test_cosine_input_gives_lines_only_at_f_and_f_plus_minus_shaft():
-    # notes E.1 check 3: simulate w = cos(2 pi f_i t) through eq. (5), FFT z
+    # simulate w = cos(2 pi f_i t) through eq. (5), FFT z
     q0 = 7
     t = DT * np.arange(N)
     z = kernel_output(KERNEL, np.cos(2 * np.pi * q0 * t / T), DT)
@@ -104,7 +104,7 @@ def test_cosine_input_gives_lines_only_at_f_and_f_plus_minus_shaft():
 
 
 def test_four_routes_of_fig1_agree_for_random_input():
-    # notes E.1 check 4: rtol 1e-10 (all routes are exact on the periodic grid)
+    # rtol 1e-10 (all routes are exact on the periodic grid)
     rng = np.random.default_rng(6)
     w = rng.standard_normal(N)
     ref = output_by_route(KERNEL, w, DT, route="impulse")

@@ -66,7 +66,7 @@ def test_covariance_equation_holds_below_the_diagonal(truth):
 
 def test_slope_jump_across_the_diagonal_is_minus_b1_squared():
     # Appendix III: dC/dh1|+ - dC/dh1|- = -b1(h2)^2. One-sided first differences at
-    # dh = 0.02 km have an O(dh) error: 2 % (notes F.6).
+    # dh = 0.02 km have an O(dh) error: 2 %.
     f = wm.truth_filter()
     h = np.linspace(0.0, 10.0, 501)
     C = wm.filter_covariance(f, h)

@@ -69,7 +69,7 @@ def test_smoothing_keeps_an_exact_covariance(truth):
 
 
 def test_appendix3_findings():
-    # Notes F.7: as printed (base e) phi1, phi2 are orthogonal on [0, 19000 m]; both solve
+    # Appendix III: as printed (base e) phi1, phi2 are orthogonal on [0, 19000 m]; both solve
     # y'' + 2 alpha y' + (alpha^2 + beta^2) y = 0; a1 = 2 alpha matches .021 but
     # alpha^2 + beta^2 = 0.02745 is not .00684 = (pi/38)^2; the table is base 10.
     r = ws.appendix3_fit()
