@@ -36,7 +36,8 @@ def test_scalar_closed_form():
 
 def test_adjoint_forward_and_weighting_functions_agree_for_a_random_ltv():
     # The forward Lyapunov route against the adjoint route to 1e-6 (both integrated at rtol
-    # 1e-10), and the adjoint W(t1, .) equals the forward impulse responses W(., t2) sampled at t1 (1e-8).
+    # 1e-10), and the adjoint W(t1, .) equals the forward impulse responses W(., t2) sampled
+    # at t1 (1e-8).
     s = random_ltv()
     t1 = 4.0
     assert ad.variance_adjoint(s, t1) == pytest.approx(ad.variance_forward(s, [t1])[0],
