@@ -23,7 +23,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 from ._validation import as_array, as_choice, as_flag, as_increasing, as_int, as_scalar
-from .adjoint import TimeVaryingSystem
+from .adjoint import TimeVaryingSystem, adjoint_weighting_function
 from .wind_models import ShapingFilter, as_altitudes, as_shaping_filter
 
 __all__ = [
@@ -690,13 +690,12 @@ def taylor_remainder_moment(system: TimeVaryingSystem, t1, tau, *, split: int, o
 
     Expanding the filter's H_f(j omega, lambda) about lambda = t1 under the driven system's
     weighting function W_s turns eq. (18) into (17) term by term; the remainder after N terms
-    is at most sup |d^N H_f/dt^N| times this moment. W_s(t1, lambda) = lambda_s(lambda)^T
-    b_s(lambda), the driven system's weighting function from its input (filter state 0), comes
-    from one backward run of its adjoint equations, d lambda_s/dt = -A_s^T lambda_s,
-    lambda_s(t1) = c_s(t1) (DOP853); the integral over [t0, t1] is taken by Simpson's rule on
-    ``tau``. Before t0 the coefficients are frozen at their t0 values (as in
-    `state_system_function`'s "frozen" start), so lambda_s(t0 - u) = exp(A_s(t0)^T u)
-    lambda_s(t0), integrated by Simpson's rule over u in [0, past] on ``n_past`` points.
+    is at most sup |d^N H_f/dt^N| times this moment. W_s is the weighting function of the
+    driven system (states ``split:``, input column A[split:, 0] from filter state 0, output
+    c[split:]), with its coefficients frozen at their t0 values before t0 (as in
+    `state_system_function`'s "frozen" start). It comes from one backward adjoint run over
+    [t0 - past, t1], `flightlib.adjoint.adjoint_weighting_function`; the integral is taken by
+    Simpson's rule on ``tau`` over [t0, t1] and on ``n_past`` points over the past.
 
     Parameters
     ----------
@@ -755,16 +754,15 @@ def taylor_remainder_moment(system: TimeVaryingSystem, t1, tau, *, split: int, o
     past = as_scalar(past, "past", positive=True)
     n_past = as_int(n_past, "n_past", low=3)
     rtol = as_scalar(rtol, "rtol", positive=True)
-    c_s1 = np.asarray(system.c(t1), dtype=float)[split:]
-    lam = solve_ivp(lambda t, y: -np.asarray(system.A(t))[split:, split:].T @ y, (t1, t0), c_s1,
-                    method="DOP853", rtol=rtol, atol=rtol * 1e-3, dense_output=True)
-    b_s = np.stack([np.asarray(system.A(t))[split:, 0] for t in tt], 1)
-    W_s = np.einsum("ik,ik->k", lam.sol(tt), b_s)
-    A_s0 = np.asarray(system.A(t0))[split:, split:]
-    ev, V = np.linalg.eig(A_s0.T)
-    u = np.linspace(0.0, past, n_past)
-    W_past = np.real((V * np.exp(np.outer(u, ev))[:, None, :])
-                     @ np.linalg.solve(V, lam.sol(t0))) @ np.asarray(system.A(t0))[split:, 0]
+    def driven(t):
+        return _cascade_parts(system, split, max(t, t0))
+
+    sub = TimeVaryingSystem(lambda t: driven(t)[3], lambda t: driven(t)[4],
+                            lambda t: driven(t)[5], t0 - past, np.zeros((n - split,) * 2))
+    u = np.linspace(0.0, past, n_past)            # time before t0: lambda = t0 - u
+    W = adjoint_weighting_function(sub, t1, np.concatenate([t0 - u[:0:-1], tt]), rtol=rtol)
+    W_s = W[n_past - 1:]                          # on tau, from t0
+    W_past = W[n_past - 1::-1]                    # on u, from t0 backwards
     weight = 1.0 / factorial(order)
     return float(simpson(np.abs(W_s) * (t1 - tt) ** order * weight, x=tt)
                  + simpson(np.abs(W_past) * (t1 - t0 + u) ** order * weight, x=u))
