@@ -90,8 +90,10 @@ nbval: $(STAMP)
 lab-drag: $(STAMP)
 	$(BIN)/python -m pytest tests/test_lab_drag.py -m lab -p no:cacheprovider
 
+# binder/postBuild, as repo2docker runs it: Lab opens the chapters as notebooks, and the venv's
+# python3 kernel spec carries OPENBLAS_NUM_THREADS=1 (a kernel Lab starts gets it from there)
 lab: $(STAMP)
-	$(BIN)/python -m book.tooling lab-settings $(VENV)
+	$(BIN)/python binder/postBuild
 	$(BIN)/jupyter lab --notebook-dir=.
 
 bench: $(STAMP)
@@ -132,7 +134,7 @@ student-check: student
 	    $(BIN)/python -m pytest tests/test_student.py -p no:cacheprovider -q
 
 # The hub's environment: the pinned environment plus JupyterHub (classroom/requirements.txt),
-# with postBuild's Lab setting, as a hub built from binder/ would have it.
+# with postBuild's Lab and kernel settings, as a hub built from binder/ would have them.
 $(CLASSROOM_VENV)/.installed: environment.txt pyproject.toml classroom/requirements.txt binder/postBuild
 	@test -x $(CLASSROOM_VENV)/bin/python || $(PYTHON) -m venv $(CLASSROOM_VENV)
 	$(CLASSROOM_VENV)/bin/python -m pip install --quiet --upgrade pip

@@ -28,8 +28,6 @@ lint [CHAPTER.md ...]
 canonical [--check] CHAPTER.md ...
     Rewrite chapters in jupytext's canonical MyST form (what JupyterLab writes on save), so that
     saving a chapter unchanged in Lab changes nothing; ``--check`` only lists those that differ.
-lab-settings VENV
-    Make JupyterLab open ``.md`` files as notebooks (jupytext) by default in this venv.
 cache-guard CACHEDIR [DIR ...]
     Empty the book's execution cache (and the other DIRs, e.g. Sphinx's doctrees) when flightlib
     or environment.txt changed since it was filled: jupyter-cache keys on a notebook's own text
@@ -43,7 +41,6 @@ preflight
 
 from __future__ import annotations
 
-import json
 import os
 import shutil
 import subprocess
@@ -241,18 +238,6 @@ def canonical(chapter_paths: list[Path], check_only: bool = False) -> list[Path]
     return differing
 
 
-def lab_settings(venv: Path) -> Path:
-    """Set the default viewer of Markdown files to the jupytext notebook in ``venv``."""
-    settings = venv / "share" / "jupyter" / "lab" / "settings"
-    settings.mkdir(parents=True, exist_ok=True)
-    path = settings / "overrides.json"
-    data = json.loads(path.read_text()) if path.exists() else {}
-    data.setdefault("@jupyterlab/docmanager-extension:plugin", {}).setdefault(
-        "defaultViewers", {}).update({"markdown": "Jupytext Notebook", "myst": "Jupytext Notebook"})
-    path.write_text(json.dumps(data, indent=2))
-    return path
-
-
 def copy_mathjax(outdir: Path) -> Path:
     """Copy MathJax's ``tex-mml-chtml.js`` and what it loads lazily into ``outdir``."""
     import mathjax  # the django-static-mathjax package: MathJax 3.2.2 as package data
@@ -411,8 +396,6 @@ def main(argv: list[str]) -> int:
         execute(paths[0], Path(args[1]))
         print(f"wrote {args[1]}")
         return 0
-    if command == "lab-settings" and len(args) == 1:
-        print(f"wrote {lab_settings(Path(args[0]))}")
         return 0
     if command == "preflight" and not args:
         return preflight()

@@ -135,3 +135,32 @@ def test_post_build_sets_the_lab_default_viewer(tmp_path, monkeypatch):
 
     kept = json.loads((app_settings / "overrides.json").read_text())
     assert kept["@jupyterlab/apputils-extension:themes"] == {"theme": "JupyterLab Dark"}
+
+
+def test_post_build_gives_the_python_kernel_one_blas_thread(tmp_path):
+    # The kernel spec as ipykernel installs it, in a scratch prefix; after postBuild, jupyter's
+    # own spec loader must hand the kernel OPENBLAS_NUM_THREADS=1, keep every other field, and
+    # keep a value the spec already set.
+    import json
+
+    from jupyter_client.kernelspec import KernelSpecManager
+
+    installed = Path(sys.prefix) / "share" / "jupyter" / "kernels" / "python3" / "kernel.json"
+    kernels = tmp_path / "share" / "jupyter" / "kernels"
+    (kernels / "python3").mkdir(parents=True)
+    original = json.loads(installed.read_text())
+    original.pop("env", None)
+    (kernels / "python3" / "kernel.json").write_text(json.dumps(original))
+    for _ in range(2):                                  # repeatable
+        subprocess.run([sys.executable, str(ROOT / "binder" / "postBuild"), str(tmp_path)],
+                       check=True, capture_output=True, timeout=60)
+    spec = KernelSpecManager(kernel_dirs=[str(kernels)]).get_kernel_spec("python3")
+    assert spec.env == {"OPENBLAS_NUM_THREADS": "1"}
+    assert spec.argv == original["argv"] and spec.display_name == original["display_name"]
+
+    (kernels / "python3" / "kernel.json").write_text(
+        json.dumps({**original, "env": {"OPENBLAS_NUM_THREADS": "2", "OTHER": "x"}}))
+    subprocess.run([sys.executable, str(ROOT / "binder" / "postBuild"), str(tmp_path)],
+                   check=True, capture_output=True, timeout=60)
+    spec = KernelSpecManager(kernel_dirs=[str(kernels)]).get_kernel_spec("python3")
+    assert spec.env == {"OPENBLAS_NUM_THREADS": "2", "OTHER": "x"}
