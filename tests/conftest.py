@@ -23,6 +23,7 @@ import sys
 import threading
 from pathlib import Path
 
+import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
@@ -44,6 +45,21 @@ CHROMIUM = tooling.chromium() or "/usr/bin/chromium"
 #: How long a page may take to load and typeset: a long chapter on a loaded two-core machine
 #: took over 30 s.
 PAGE_TIMEOUT_MS = 180_000
+
+#: Chapter 6's altitude grid [km] (0.1 km) and its interior, where the report's statistics hold
+#: ("end points poorly matched"); with `wind_truth`, shared by the wind-model tests.
+WIND_H = np.linspace(0.0, 20.0, 201)
+WIND_INTERIOR = (WIND_H >= 2.0) & (WIND_H <= 18.0)
+
+
+@pytest.fixture(scope="session")
+def wind_truth():
+    """The truth shaping filter, its exact covariance and variance on `WIND_H`."""
+    from flightlib import wind_models as wm
+
+    f = wm.truth_filter()
+    return f, wm.filter_covariance(f, WIND_H), wm.filter_variance(f, WIND_H)
+
 
 def load_benchmark(name: str):
     """The script ``benchmarks/<name>.py`` as a module (benchmarks/ is a folder of scripts,

@@ -8,15 +8,7 @@ from hypothesis import strategies as st
 
 from flightlib import wind_models as wm
 from flightlib import wind_synthesis as ws
-
-H = np.linspace(0.0, 20.0, 201)          # 0.1 km grid used by the chapter
-INTERIOR = (H >= 2.0) & (H <= 18.0)      # the report: "end points poorly matched"
-
-
-@pytest.fixture(scope="module")
-def truth():
-    f = wm.truth_filter()
-    return f, wm.filter_covariance(f, H), wm.filter_variance(f, H)
+from tests.conftest import WIND_H as H
 
 
 def constant_filter(a0=0.5, a1=1.2, b0=2.0, b1=0.7):
@@ -25,16 +17,16 @@ def constant_filter(a0=0.5, a1=1.2, b0=2.0, b1=0.7):
     return wm.ShapingFilter(k, a0 * one, a1 * one, b0 * one, b1 * one)
 
 
-def test_truth_has_the_report_features(truth):
+def test_truth_has_the_report_features(wind_truth):
     # Report section III: variance largest between 10 and 11 km, winds correlated over km.
-    f, C, v = truth
+    f, C, v = wind_truth
     assert 10.0 <= H[np.argmax(v)] <= 11.0
     rho = C[100, 1:] / np.sqrt(C[100, 100] * v[1:])        # v = 0 at h = 0
     assert rho[89] > 0.6 and rho[109] > 0.6   # +-1 km
 
 
-def test_covariance_is_symmetric_psd_with_the_variance_on_its_diagonal(truth):
-    f, C, v = truth
+def test_covariance_is_symmetric_psd_with_the_variance_on_its_diagonal(wind_truth):
+    f, C, v = wind_truth
     assert np.allclose(C, C.T, rtol=0, atol=1e-12 * C.max())
     assert np.allclose(np.diag(C), v, rtol=1e-12)
     # PSD up to round-off of a 201x201 matrix
@@ -50,11 +42,11 @@ def test_constant_filter_reaches_the_stationary_variance():
     assert v[-1] == pytest.approx((2.0**2 / 0.5 + 0.7**2) / (2 * 1.2), rel=1e-8)
 
 
-def test_covariance_equation_holds_below_the_diagonal(truth):
+def test_covariance_equation_holds_below_the_diagonal(wind_truth):
     # Appendix II: D(p, h) C(h, tau) = 0 for h > tau, at h = 12 km, tau = 8 km. Five-point
     # differences on the 0.1 km grid leave an O(dh^4) residual; 1e-4 of the largest term
     # bounds it.
-    f, C, _ = truth
+    f, C, _ = wind_truth
     i, j, dh = 120, 80, 0.1
     c_m2, c_m1, c_0, c_p1, c_p2 = C[i - 2: i + 3, j]
     d1 = (c_m2 - 8 * c_m1 + 8 * c_p1 - c_p2) / (12 * dh)
@@ -77,10 +69,10 @@ def test_slope_jump_across_the_diagonal_is_minus_b1_squared():
         assert plus - minus == pytest.approx(-(b1**2), rel=0.02)
 
 
-def test_simulated_ensemble_variance_matches_within_sampling_error(truth):
+def test_simulated_ensemble_variance_matches_within_sampling_error(wind_truth):
     # Sample variance of n Gaussian values: relative standard error sqrt(2/n).
     # Five altitudes at 4 standard errors each: a false alarm has probability < 3e-4.
-    f, _, v = truth
+    f, _, v = wind_truth
     n = 400
     y = wm.simulate_profiles(f, H, n, rng=20260)
     s = ws.ensemble_statistics(y, H)
@@ -139,12 +131,12 @@ def test_filter_covariance_is_symmetric_psd_for_any_stable_filter(a0, a1, b0, b1
     assert np.linalg.eigvalsh(C).min() > -1e-9 * scale
 
 
-def test_mean_profile_is_added_exactly_and_recovered_within_sampling_error(truth):
+def test_mean_profile_is_added_exactly_and_recovered_within_sampling_error(wind_truth):
     # Appendix I: the mean of the output is the response to the mean input; here the mean is
     # added to the zero-mean filter output. Same seed with and without it: the difference is
     # the mean exactly. Over 400 soundings the sample mean lies within 3 standard errors
     # sigma/sqrt(n) at five altitudes 4 km apart (nearly independent).
-    f, _, v = truth
+    f, _, v = wind_truth
     mean = wm.mean_wind_profile(H)
     y0 = wm.simulate_profiles(f, H, 400, rng=11)
     y1 = wm.simulate_profiles(f, H, 400, rng=11, mean=mean)
@@ -157,8 +149,8 @@ def test_mean_profile_is_added_exactly_and_recovered_within_sampling_error(truth
         wm.simulate_profiles(f, H, 3, rng=1, mean=np.ones(5))
 
 
-def test_fast_path_equals_the_checked_path(truth):
-    f = truth[0]
+def test_fast_path_equals_the_checked_path(wind_truth):
+    f = wind_truth[0]
     h = np.array([0.5, 9.3, 17.0])
     a, b = f.coefficients(h), f.coefficients(h, check=False)
     assert all(np.array_equal(a[k], b[k]) for k in a)

@@ -6,15 +6,8 @@ import pytest
 
 from flightlib import wind_models as wm
 from flightlib import wind_synthesis as ws
-
-H = np.linspace(0.0, 20.0, 201)          # 0.1 km grid used by the chapter
-INTERIOR = (H >= 2.0) & (H <= 18.0)      # the report: "end points poorly matched"
-
-
-@pytest.fixture(scope="module")
-def truth():
-    f = wm.truth_filter()
-    return f, wm.filter_covariance(f, H), wm.filter_variance(f, H)
+from tests.conftest import WIND_H as H
+from tests.conftest import WIND_INTERIOR as INTERIOR
 
 
 def test_ensemble_statistics_by_hand():
@@ -26,10 +19,10 @@ def test_ensemble_statistics_by_hand():
     assert s.n == 3
 
 
-def test_synthesis_on_the_exact_covariance_recovers_the_truth(truth):
+def test_synthesis_on_the_exact_covariance_recovers_the_truth(wind_truth):
     # Required accuracy: 1e-3 on every coefficient, away from the end points where the
     # regression windows are cut short.
-    f, C, _ = truth
+    f, C, _ = wind_truth
     syn = ws.synthesize_from_covariance(C, H)
     got, want = syn.filter.coefficients(H[INTERIOR]), f.coefficients(H[INTERIOR])
     for k in ("a0", "a1", "b0", "b1"):
@@ -60,9 +53,9 @@ def test_synthesis_error_shrinks_from_200_to_600_soundings():
     assert err[200][0] < 3 * np.sqrt(2 / 199)
 
 
-def test_smoothing_keeps_an_exact_covariance(truth):
+def test_smoothing_keeps_an_exact_covariance(wind_truth):
     # Local cubics over 1 km on a smooth covariance: changes below 1 % of the peak.
-    _, C, _ = truth
+    _, C, _ = wind_truth
     S = ws.smooth_covariance(C, H, window_km=1.0)
     assert np.max(np.abs(S - C)) < 0.01 * C.max()
     assert np.allclose(S, S.T)
