@@ -249,8 +249,13 @@ print(_json.dumps({k: getattr(_live[-1], k) for k in ("draft_cpu_s", "draft_wall
 
 def _kernel_cpu(base: str, token: str, runtime: Path) -> dict:
     """The chapter's LiveFigure's records of its drafts (CPU and wall-clock seconds of each,
-    and the waits between them), read through a new client connection to the running
-    kernel; ``{}`` if they cannot be read."""
+    and the waits between them); ``{}`` if they cannot be read."""
+    return kernel_json(base, token, runtime, KERNEL_CPU)
+
+
+def kernel_json(base: str, token: str, runtime: Path, code: str) -> dict:
+    """Run ``code`` (which prints one JSON object) in the session's running kernel through a
+    new client connection and return the object; ``{}`` if it cannot be read."""
     import jupyter_client
 
     with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
@@ -269,13 +274,13 @@ def _kernel_cpu(base: str, token: str, runtime: Path) -> dict:
         # answers, so the execution's output is not lost
         client.wait_for_ready(timeout=60)
         out = []
-        client.execute_interactive(KERNEL_CPU, timeout=60, output_hook=lambda m: out.append(
+        client.execute_interactive(code, timeout=60, output_hook=lambda m: out.append(
             m["content"].get("text", "")) if m["msg_type"] == "stream" else None)
         return json.loads("".join(out) or "{}")
     except (RuntimeError, TimeoutError) as exc:
-        # the CPU figure is printed by the benchmark, never asserted: a kernel that does not
-        # answer the side channel leaves it unread ("nan") instead of failing the drag
-        print(f"kernel CPU not read: {type(exc).__name__}: {exc}", file=sys.stderr)
+        # these figures are printed by the benchmarks, never asserted: a kernel that does not
+        # answer the side channel leaves them unread ("nan") instead of failing the drag
+        print(f"kernel records not read: {type(exc).__name__}: {exc}", file=sys.stderr)
         return {}
     finally:
         client.stop_channels()

@@ -800,7 +800,12 @@ class LiveFigure:
         browser's blob registry first (measured in JupyterLab on two cores: the Blob URL's
         image loaded some 10 ms later). Besides ``flightlib-live-figure``, its ``<img>``
         carries the class ``flightlib-shows:`` + the URL-quoted `shown`, set in the same
-        message as the pixels, so that a page can tell which values an image shows.
+        message as the pixels, so that a page can tell which values an image shows. An
+        image widget rather than ipympl's canvas, by measurement: dragged in JupyterLab
+        with the same update and blitted render, ipympl's frames (a PNG of the changed
+        pixels) came at 7.9-10.5 per second with a median lag of 109-147 ms, this widget's
+        at 10.7-13.5 per second and 56-72 ms, in all six explorers
+        (``benchmarks/bench_ipympl.py``).
     shown : str
         The control values of the current image, ``caption(values)``.
     frames : int
