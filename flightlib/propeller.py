@@ -111,7 +111,8 @@ class Propeller:
         reduced frequency, k = (f_eff + n) sigma / (2 V_0) for the Bessel term n (the frequency
         at which the blade element meets that part of the gust); it keeps H(-f) = H*(f)
         because S(-k) = conj S(k), and is applied in the frequency domain only
-        (`propeller_transfer_lines`, `point_lines`, `point_load_spectrum`), so
+        (`propeller_transfer_lines`, `point_lines`, `point_load_spectrum`,
+        `disk_load_spectrum`), so
         `perturbation_matrix` and `simulate_gust_response` are quasi-static in this mode.
     n_radial : int
         Gauss-Legendre nodes over [eta_hub, 1].
@@ -889,14 +890,20 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
     time-averaged PSD ``S(f) = sum_p integral A_p(k) Phi(k) A_p(k)^H delta(f - 2 pi k_x lambda
     - p) dk`` (different wave vectors are uncorrelated, so lines p never interfere). The delta
     fixes k_x = (f - p) / (2 pi lambda); the (k_y, k_z) plane is integrated in polar form,
-    the angle exactly on a uniform grid and k_a by Gauss-Legendre on geometric panels.
+    the angle exactly (Parseval over the azimuth harmonics of each line) and k_a by
+    Gauss-Legendre on geometric panels.
+
+    With ``sears="per-line"`` the lift part of the Bessel term n = p + l of each line carries
+    S((f_eff + n) sigma / 2 V_0) station by station, as in `propeller_transfer_lines`; at the
+    output frequency f that is S((f + l) sigma / 2 V_0) for every line. The disk integrals
+    then depend on the frequency and are recomputed at each f and at each node of the
+    variance's k_x integral, which makes the call some ten times slower than with "none" or
+    "modulus", whose disk integrals are computed once for all frequencies.
 
     Parameters
     ----------
     prop : Propeller
-        Needs advance_ratio > 0, alpha_T = 0 and sears "none" or "modulus": the disk
-        integrals are computed once, independent of frequency, which a factor that depends on
-        each line's frequency and on the radius ("per-line") would not allow.
+        Needs advance_ratio > 0 and alpha_T = 0; any Sears mode.
     f : array_like
         Output frequencies [shaft orders].
     sigma : float
@@ -923,10 +930,6 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
     (6, 1)
     """
     ff, sig, ell, model, thrust = _spectrum_inputs(prop, f, sigma, scale, model)
-    if prop.sears == "per-line":
-        raise ValueError("sears must be 'none' or 'modulus' for the disk spectrum: its disk "
-                         "integrals are computed once for all frequencies (use "
-                         "point_load_spectrum for the per-line factor)")
     if prop.alpha_T != 0.0:
         raise ValueError("alpha_T must be 0 for the disk spectrum (use point_load_spectrum)")
     lam = prop.advance_ratio
@@ -938,59 +941,138 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
     key = ("spectral", tuple(P.tolist()))
     if key not in prop._cache:                 # the turbulence-independent part, once per P
         prop._cache[key] = _disk_integrals(prop, P)
-    ka, wka, Qa, Qb, Qxc = prop._cache[key]
-    k_lo, k_hi = ka[0], ka[-1]
+    disk = prop._cache[key]
+    ka, wka = disk["ka"], disk["wka"]
+    per_line = prop.sears == "per-line"
     # tabulate E once (log-log interpolation; 4000 points per 12 decades, error ~1e-5)
-    Kt = np.geomspace(2 * np.pi * 1e-3 * k_lo, 2 * np.pi * 10 * k_hi, 4000)
+    Kt = np.geomspace(2 * np.pi * 1e-3 * ka[0], 2 * np.pi * 10 * ka[-1], 4000)
     Et = energy_spectrum(Kt, sig, ell, model=model)
     logK, logE = np.log(Kt), np.log(np.maximum(Et, 1e-300))
 
-    def G(kx):                                 # integral over k_a, for kx of shape (n, n_p)
+    def G(kx, Qa, Qb, Qxc):      # integral over k_a; kx (n, n_p), Q (6, p, ka) or (n, 6, p, ka)
         k2 = kx[..., None] ** 2 + ka**2
         E = np.exp(np.interp(0.5 * np.log(k2) + np.log(2 * np.pi), logK, logE))
         W = E / (2 * k2**2) * (ka * wka)                                  # (n, n_p, n_ka)
-        return (kx**2 * np.einsum("npk,rpk->rnp", W, Qb)
-                + np.einsum("npk,rpk->rnp", W * ka**2, Qa)
-                - kx * np.einsum("npk,rpk->rnp", W * ka, Qxc))
+        sub = "rpk" if Qa.ndim == 3 else "nrpk"
+        return (kx**2 * np.einsum(f"npk,{sub}->rnp", W, Qb)
+                + np.einsum(f"npk,{sub}->rnp", W * ka**2, Qa)
+                - kx * np.einsum(f"npk,{sub}->rnp", W * ka, Qxc))
+
+    def forms(met):                   # the quadratic forms at met = frequency of each term
+        if not per_line:
+            return disk["forms"]
+        return _forms(disk, _lift_integrals(disk, met))
 
     kx = (ff[:, None] - P[None, :]) / (2 * np.pi * lam)                  # (n_f, n_p)
-    psd = np.concatenate([G(kx[i:i + 64]).sum(axis=-1) for i in range(0, ff.size, 64)],
-                         axis=-1) / (2 * np.pi * lam)
-    kxs, wkx = _geometric_nodes(1e-3 * k_lo, 20 * k_hi, 24)
-    kx_all = np.concatenate([-kxs[::-1], kxs])
-    w_all = np.concatenate([wkx[::-1], wkx])
-    var = sum(np.einsum("rkp,k->r", G(np.repeat(kx_all[i:i + 64, None], P.size, axis=1)),
-                        w_all[i:i + 64]) for i in range(0, kx_all.size, 64))
+    chunk = 8 if per_line else 64
+    l = disk["l"]
+    psd = np.concatenate(
+        [G(kx[i:i + chunk], *forms(np.broadcast_to(
+            ff[i:i + chunk, None, None] + l, (ff[i:i + chunk].size, P.size, l.size))))
+         .sum(axis=-1) for i in range(0, ff.size, chunk)], axis=-1) / (2 * np.pi * lam)
+    kxs, wkx = _geometric_nodes(1e-3 * ka[0], 20 * ka[-1], 24)
+    if per_line:
+        # A_{-p}(-k) = conj A_p(k) (S(-k) = conj S(k)) and Phi(-k) = Phi(k), so the sum over
+        # the lines of the integrand is even in k_x: integrate k_x > 0 and double
+        kx_all, w_all = kxs, 2 * wkx
+    else:
+        kx_all = np.concatenate([-kxs[::-1], kxs])
+        w_all = np.concatenate([wkx[::-1], wkx])
+    n = P[:, None] + l[None, :]
+    var = sum(np.einsum("rkp,k->r", G(np.repeat(kx_all[i:i + chunk, None], P.size, axis=1),
+                                      *forms(2 * np.pi * lam * kx_all[i:i + chunk, None, None]
+                                             + n)),
+                        w_all[i:i + chunk]) for i in range(0, kx_all.size, chunk))
     return LoadSpectrum(ff, psd, var, thrust, sig, False)
 
 
 def _disk_integrals(prop, P):
-    """Angle-integrated quadratic forms of the lines A_p over the disk-plane wave numbers.
+    """The turbulence-independent part of the disk spectrum: radial integrals of the lines.
 
-    Returns k_a nodes and weights (geometric panels from 1e-6 to beyond the largest Bessel
-    order / 2 pi, cycles per R) and Qa, Qb, Qxc of shape (6, n_p, n_ka) such that
-    integral over theta_k of A Phi A^H = E/(2 k^4) (k_x^2 Qb + k_a^2 Qa - k_x k_a Qxc).
+    Returns a dict with the k_a nodes and weights (geometric panels from 1e-6 to beyond the
+    largest Bessel order / 2 pi, cycles per R), the harmonics l, the blade number, the
+    integrals ``I[r, j, p, l, k] = integral h^l(eta) J_(p+l)(2 pi k_a eta) d eta`` of the whole
+    kernel (quasi-static or 1/rev modulus) or, for ``sears="per-line"``, of its drag part, with
+    what `_lift_integrals` needs to add the lift part at any frequency; and, when no factor
+    depends on frequency, the quadratic forms of `_forms`.
     """
-    B = prop.blades
     fine = prop.replace(n_radial=max(prop.n_radial, 48))
-    l, h = azimuth_harmonics(fine)
+    per_line = prop.sears == "per-line"
+    if per_line:
+        l, h_lift, h = _split_harmonics(fine)
+    else:
+        l, h = azimuth_harmonics(fine)
     eta, wq = fine.nodes
-    n_th = 2 * (2 * int(np.abs(l).max()) + 1) + 2
-    th = 2 * np.pi * np.arange(n_th) / n_th
     k_hi = (np.abs(P).max() + np.abs(l).max() + 15) / (2 * np.pi) * 1.5
     ka, wka = _geometric_nodes(1e-6, k_hi, 28)
     n = P[:, None] + l[None, :]                                           # (n_p, n_l)
     Ju = _bessel_table(int(np.abs(n).max()), 2 * np.pi * ka[:, None] * eta) * wq  # (n, ka, eta)
     J = Ju[n]                                                             # (p, l, ka, eta)
-    I = np.einsum("rjlq,plkq->rjplk", h, J, optimize=True)                # (6,3,p,l,ka)
-    phase = (1j ** (n % 4))[:, :, None] * np.exp(-1j * l[None, :, None] * th)  # (p, l, th)
-    a = B * np.einsum("rjplk,plt->rjpkt", I, phase)                       # (6,3,p,ka,th)
-    ac = a[:, 1] * np.cos(th) + a[:, 2] * np.sin(th)                      # (6,p,ka,th)
-    Q0 = 2 * np.pi * (np.abs(a) ** 2).sum(axis=1).mean(axis=-1)           # (6,p,ka)
-    Qxx = 2 * np.pi * (np.abs(a[:, 0]) ** 2).mean(axis=-1)
-    Qxc = 4 * np.pi * np.real(a[:, 0] * np.conj(ac)).mean(axis=-1)
-    Qcc = 2 * np.pi * (np.abs(ac) ** 2).mean(axis=-1)
-    return ka, wka, Q0 - Qcc, Q0 - Qxx, Qxc
+    disk = dict(ka=ka, wka=wka, l=l, P=P, B=prop.blades,
+                I=np.einsum("rjlq,plkq->rjplk", h, J, optimize=True))     # (6,3,p,l,ka)
+    if per_line:
+        disk.update(h_lift=h_lift, J=J, c=_reduced_frequency(fine, 1.0))
+    else:
+        disk["forms"] = _forms(disk, 0.0)
+    return disk
+
+
+def _lift_integrals(disk, met):
+    """Lift part of the radial integrals with the per-line factor, shape (n, 6, 3, p, l, ka):
+    ``integral h_lift^l(eta) S(met[e, p, l] sigma / 2 V_0) J_(p+l)(2 pi k_a eta) d eta``, where
+    met (shape (n, p, l)) is the frequency at which the element meets the term [shaft orders].
+    Sears values are computed once per distinct frequency; one matrix product per (p, l)."""
+    h_lift, J, c = disk["h_lift"], disk["J"], disk["c"]
+    met = np.asarray(met, dtype=float)
+    values, inverse = np.unique(met, return_inverse=True)
+    S = sears(values[:, None] * c)[inverse.reshape(met.shape)]           # (n, p, l, eta)
+    n_e, n_p, n_l = met.shape
+    out = np.empty((n_e, 6, 3, n_p, n_l, J.shape[2]), dtype=complex)
+    for i in range(n_p):
+        for j in range(n_l):
+            left = h_lift[:, :, j, None, :] * S[None, None, :, i, j, :]     # (6, 3, n, eta)
+            prod = left.reshape(-1, left.shape[-1]) @ J[i, j].T                  # one GEMM
+            out[:, :, :, i, j] = np.moveaxis(prod.reshape(6, 3, n_e, -1), 2, 0)
+    return out
+
+
+def _forms(disk, lift):
+    """Angle-integrated quadratic forms of the lines over the disk-plane wave numbers.
+
+    Qa, Qb, Qxc of shape (..., 6, n_p, n_ka) such that the integral over theta_k of
+    A Phi A^H is E/(2 k^4) (k_x^2 Qb + k_a^2 Qa - k_x k_a Qxc). The line is
+    ``a_j(theta_k) = B sum_l j^(p+l) I_j[l] exp(-j l theta_k)`` (eq. (75) with the azimuth of
+    the wave), and the angle integrals follow from Parseval: the mean of
+    |sum_m c_m exp(-j m theta)|^2 is sum_m |c_m|^2. The combination a_v cos + a_w sin has the
+    coefficients B j^(p+m) (u[m+1] + w[m-1]) / 2 with u = I_w + j I_v, w = I_w - j I_v, so every
+    phase j^(p+m) cancels. ``lift`` is added to the integrals first.
+    """
+    I = disk["I"] + lift                                          # (..., 6, 3, p, l, ka)
+    l, B = disk["l"], disk["B"]
+    pos = {int(x): i for i, x in enumerate(l)}
+    pairs1 = [(pos[m], pos[m + 1]) for m in pos if m + 1 in pos]  # (l, l + 1)
+    pairs2 = [(pos[m], pos[m + 2]) for m in pos if m + 2 in pos]  # (l, l + 2)
+    re, im = I.real, I.imag
+
+    def dot(a_re, a_im, b_re, b_im):            # Re(a conj b) summed over l, ka kept
+        return (np.einsum("...lk,...lk->...k", a_re, b_re)
+                + np.einsum("...lk,...lk->...k", a_im, b_im))
+
+    sq = dot(re, im, re, im)                                      # (..., 6, 3, p, ka)
+    Sx, Svw = sq[..., 0, :, :], sq[..., 1, :, :] + sq[..., 2, :, :]
+    x_re, x_im = re[..., 0, :, :, :], im[..., 0, :, :, :]
+    v_re, v_im = re[..., 1, :, :, :], im[..., 1, :, :, :]
+    w_re, w_im = re[..., 2, :, :, :], im[..., 2, :, :, :]
+    u_re, u_im = w_re - v_im, w_im + v_re                         # u = I_w + j I_v
+    w_re, w_im = w_re + v_im, w_im - v_re                         # w = I_w - j I_v
+    i2, j2 = [i for i, _ in pairs2], [j for _, j in pairs2]
+    i1, j1 = [i for i, _ in pairs1], [j for _, j in pairs1]
+    cross2 = dot(u_re[..., j2, :], u_im[..., j2, :], w_re[..., i2, :], w_im[..., i2, :])
+    cross1 = (dot(x_re[..., i1, :], x_im[..., i1, :], u_re[..., j1, :], u_im[..., j1, :])
+              + dot(x_re[..., j1, :], x_im[..., j1, :], w_re[..., i1, :], w_im[..., i1, :]))
+    c = 2 * np.pi * B**2
+    # Q0 = c (Sx + Svw), Qxx = c Sx, Qcc = c (Svw + cross2) / 2, Qxc = c cross1
+    return c * (Sx + 0.5 * Svw - 0.5 * cross2), c * Svw, c * cross1
 
 
 def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman",

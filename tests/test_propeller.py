@@ -84,8 +84,6 @@ def test_bad_call_arguments():
         perturbation_matrix(PROP, [0.0], frame="body")
     with pytest.raises(ValueError, match="alpha_T"):
         load_spectrum(PROP.replace(alpha_T=0.1), [1.0], sigma=1.0, scale=100.0)
-    with pytest.raises(ValueError, match="sears"):
-        load_spectrum(PROP.replace(sears="per-line"), [1.0], sigma=1.0, scale=100.0)
     with pytest.raises(ValueError, match="harmonics"):
         propeller_transfer_lines(PROP.replace(sears="per-line"), [0.1, 0.2, 0.0],
                                  harmonics=azimuth_harmonics(PROP))
@@ -363,14 +361,16 @@ def test_full_spectrum_peaks_at_blade_frequencies_and_is_even():
 
 
 @pytest.mark.slow
-def test_full_spectrum_against_brute_force_wavenumber_integral():
-    # independent route: eq. (75) lines from propeller_transfer_lines (scipy Bessel functions)
-    # at each wave vector, the tensor Phi_ij = E/(4 pi k^2)(delta_ij - k_i k_j/k^2) written out,
-    # and S(f) = sum_p int A_p Phi A_p^H dk_y dk_z / (2 pi lambda) at k_x = (f - p)/(2 pi lambda)
-    prop = PROP.replace(n_radial=48)
+@pytest.mark.parametrize("mode", ["modulus", "per-line"])
+def test_full_spectrum_against_brute_force_wavenumber_integral(mode):
+    # independent route: eq. (75) lines from propeller_transfer_lines (scipy Bessel functions,
+    # and for "per-line" its own Sears factor term by term) at each wave vector, the tensor
+    # Phi_ij = E/(4 pi k^2)(delta_ij - k_i k_j/k^2) written out, and
+    # S(f) = sum_p int A_p Phi A_p^H dk_y dk_z / (2 pi lambda) at k_x = (f - p)/(2 pi lambda)
+    prop = PROP.replace(n_radial=48, sears=mode)
     f0, scale, sigma = 3.3, 10.0, 1.0
     S = load_spectrum(prop, [f0], sigma=sigma, scale=scale, p_max=6)
-    harmonics = __import__("flightlib.propeller", fromlist=["x"]).azimuth_harmonics(prop)
+    harmonics = None if mode == "per-line" else azimuth_harmonics(prop)
     sig, ell = sigma / prop.tip_speed, scale / prop.radius
     lam = prop.advance_ratio
     edges = np.geomspace(1e-5, 20.0, 25)
@@ -434,6 +434,41 @@ def test_variance_against_monte_carlo_random_fourier_modes():
 
 
 # -- the per-line Sears factor ------------------------------------------------------------------
+
+def test_disk_spectrum_with_per_line_factor():
+    prop = PROP.replace(sears="per-line")
+    quasi = PROP.replace(sears="none")
+    # a chord 1e-6 of the standard one: every reduced frequency -> 0, S -> 1 and the spectrum
+    # is the quasi-static one, to S = 1 - O(k log k) with k ~ 1e-6 x (f + 2) x 0.1
+    tiny = prop.replace(chord=prop.chord * 1e-6)
+    a = load_spectrum(tiny, [0.0, 3.0], sigma=1.0, scale=15.0)
+    b = load_spectrum(tiny.replace(sears="none"), [0.0, 3.0], sigma=1.0, scale=15.0)
+    np.testing.assert_allclose(a.psd, b.psd, rtol=1e-5)
+    np.testing.assert_allclose(a.variance, b.variance, rtol=1e-5)
+    # real loads: the spectrum is even in f (H(-f) = H*(f) is kept line by line)
+    f = np.array([-4.2, -0.7, 0.7, 4.2])
+    S = load_spectrum(prop, f, sigma=1.0, scale=15.0)
+    np.testing.assert_allclose(S.psd, S.psd[:, ::-1], rtol=1e-12)
+    # the variance (a k_x integral on one side, doubled by that symmetry) against the f
+    # integral of the spectrum on Gauss-Legendre panels broken at the blade-frequency cusps; the
+    # same panels applied to the quasi-static spectrum, whose variance the two-sided k_x
+    # integral gives, measure the panel rule's error, and the smooth bounded factor S cannot
+    # make it more than a few times larger
+    edges = np.array([0, 0.003, 0.01, 0.03, 0.1, 0.3, 1, 2, 3, 4.5, 6, 7.5, 9, 12, 15, 18, 24,
+                      36])
+    x, w = np.polynomial.legendre.leggauss(8)
+    nodes = (0.5 * np.diff(edges)[:, None] * (x + 1) + edges[:-1, None]).ravel()
+    weights = (0.5 * np.diff(edges)[:, None] * w).ravel()
+    errors = []
+    for p_ in (quasi, prop):
+        S = load_spectrum(p_, nodes, sigma=1.0, scale=15.0)
+        errors.append(np.abs(2 * S.psd[[0, 2, 5]] @ weights / S.variance[[0, 2, 5]] - 1))
+    assert np.all(errors[1] < 3 * errors[0] + 1e-6)
+    # and the factor lowers every load's variance (|S| < 1 away from f = 0)
+    qv = load_spectrum(quasi, [0.0], sigma=1.0, scale=15.0).variance
+    pv = load_spectrum(prop, [0.0], sigma=1.0, scale=15.0).variance
+    assert np.all(pv[[0, 2, 3, 5]] < qv[[0, 2, 3, 5]])
+
 
 def test_per_line_sears_keeps_conjugate_symmetry_and_tends_to_quasi_static():
     # real kernel: the wave (-k, -f_i) must give the conjugate lines, p -> -p (H(-f) = H*(f))
