@@ -7,7 +7,8 @@ domain (`simulate_gust_response`, eq. (57)) and average. The script times both a
 the user asks for, 1 % in the rms of Z (2 % in its variance), for the generic three-blade
 propeller, sigma = 3 m/s, L_u = 15 m:
 
-* series: one call on a fresh propeller (its disk integrals included);
+* series: one call on a fresh propeller (its disk integrals included), quasi-static, and for
+  comparison with the per-line Sears factor, whose disk integrals depend on frequency;
 * Monte Carlo, plain: each record is an independent field of 64 random Fourier modes (|k| from
   E(k), Gaussian amplitudes), swept over one revolution (64 instants); the variance is the mean
   of the records' mean squares, its standard error the records' scatter / sqrt(n). The script
@@ -93,6 +94,10 @@ def main():
     var = S.variance[2]
     print(f"  series (disk_load_spectrum, fresh propeller): {t_series:8.3f} s   "
           f"rms Z / T = {100 * S.rms_fraction[2]:.3f} %")
+    t_pl, S_pl = _cpu(lambda: pr.disk_load_spectrum(base.replace(sears="per-line"), [0.0],
+                                                    sigma=SIGMA, scale=SCALE))
+    print(f"  series with the per-line Sears factor (no Monte Carlo counterpart: the blade sweep "
+          f"is quasi-static): {t_pl:8.3f} s   rms Z / T = {100 * S_pl.rms_fraction[2]:.3f} %")
     rng = np.random.default_rng(1)
     n_rec = 40
     t_plain, (mean, se) = _cpu(lambda: plain_monte_carlo(base, rng, n_rec))
