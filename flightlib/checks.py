@@ -106,7 +106,8 @@ def for_chapter(chapter: str, *, record: bool = True):
         path.write_text("[]")
 
     def check(label: str, computed, expected, *, kind: str, ref: str | None = None,
-              route: str | None = None, rtol: float = 1e-9, atol: float = 0.0) -> Check:
+              route: str | None = None, rtol: float | None = None,
+              atol: float | None = None) -> Check:
         """Assert ``computed`` is close to ``expected`` (numpy ``isclose`` semantics, all
         elements) and record the comparison.
 
@@ -114,7 +115,9 @@ def for_chapter(chapter: str, *, record: bool = True):
         equation, table or figure that prints ``expected``) or ``"cross-check"`` (then
         ``route`` names the independent computation that gave ``expected``). State the reason
         for ``rtol``/``atol`` (the printed rounding, an error estimate, a standard error) beside
-        the call.
+        the call. A tolerance not given is zero: with neither, the values must be equal (a
+        count, a sympy result), and ``atol`` alone is an absolute bound only, never widened
+        by a relative one the caller did not state.
         """
         if not isinstance(label, str) or not label:
             raise TypeError(f"label must be a non-empty string, got {label!r}")
@@ -133,8 +136,8 @@ def for_chapter(chapter: str, *, record: bool = True):
             if not isinstance(route, str) or not route.strip():
                 raise TypeError(f"route must name the independent computation, got {route!r}")
             reference = route.strip()
-        rtol = as_scalar(rtol, "rtol", nonnegative=True)
-        atol = as_scalar(atol, "atol", nonnegative=True)
+        rtol = 0.0 if rtol is None else as_scalar(rtol, "rtol", nonnegative=True)
+        atol = 0.0 if atol is None else as_scalar(atol, "atol", nonnegative=True)
         if isinstance(expected, (bool, str)) or isinstance(computed, (bool, str)):
             passed = computed == expected
         else:

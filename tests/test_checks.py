@@ -46,7 +46,7 @@ def test_check_arrays_complex_and_flags(tmp_path, monkeypatch):
     monkeypatch.setenv("FLIGHTLIB_LEDGER_DIR", str(tmp_path))
     check = checks.for_chapter("98-test")
     cross = {"kind": "cross-check", "route": "another method"}
-    check("array", np.array([1.0, 2.0]), [1.0, 2.0 + 1e-12], **cross)
+    check("array", np.array([1.0, 2.0]), [1.0, 2.0 + 1e-12], **cross, rtol=1e-11)
     check("complex", -0.0033 + 0.0672j, -0.0033 + 0.0672j, **cross)
     check("flag", True, True, **cross)
     with pytest.raises(AssertionError):
@@ -64,3 +64,19 @@ def test_rerun_starts_afresh(tmp_path, monkeypatch):
     checks.for_chapter("97-test")("x", 1.0, 1.0, kind="cross-check", route="closed form")
     checks.for_chapter("97-test")
     assert json.loads((tmp_path / "97-test.json").read_text()) == []
+
+
+def test_a_tolerance_not_given_is_zero(tmp_path, monkeypatch):
+    # atol alone bounds the absolute difference only (numpy's isclose would add its default
+    # rtol, 1e-5 times |expected|); with no tolerance at all the values must be equal
+    monkeypatch.setenv("FLIGHTLIB_LEDGER_DIR", str(tmp_path))
+    check = checks.for_chapter("95-test")
+    assert check("atol", 100.0 + 9e-13, 100.0, kind="cross-check", route="r", atol=1e-12).passed
+    with pytest.raises(AssertionError, match="atol=1e-12"):
+        check("atol only", 100.0 + 1e-8, 100.0, kind="cross-check", route="r", atol=1e-12)
+    assert check("count", 3, 3, kind="cross-check", route="r").passed
+    with pytest.raises(AssertionError, match="rtol=0.0, atol=0.0"):
+        check("exact", 1.0 + 1e-15, 1.0, kind="cross-check", route="r")
+    rows = json.loads((tmp_path / "95-test.json").read_text())
+    assert [(r["rtol"], r["atol"]) for r in rows] == [(0.0, 1e-12), (0.0, 1e-12), (0.0, 0.0),
+                                                      (0.0, 0.0)]
