@@ -16,7 +16,8 @@ a *kind*:
 ...       kind="source", ref="Etkin eq. (2.5,5)", rtol=1e-3)
 ✓ source check passed: static deflection 1/omega_n^2
 >>> check("mean square of the filter output", computed=0.5, expected=0.5 + 1e-12,
-...       kind="cross-check", route="Lyapunov equation against the spectrum integral")
+...       kind="cross-check", route="Lyapunov equation against the spectrum integral",
+...       rtol=1e-10)                     # the quadrature's error estimate
 ✓ cross-check passed: mean square of the filter output
 
 A failed check raises ``AssertionError`` with both numbers, so nbval (and the book build) fail.
