@@ -396,12 +396,20 @@ def main(argv=None) -> None:
     args = parser.parse_args([] if argv is None else argv)
     chapters = chapters_with_explorers(args.chapters or None)
     print("Drags in a real JupyterLab (targets: >= 8 distinct frames/s, median lag < 100 ms)")
+    timed_session(run_session, table, chapters)
+
+
+def timed_session(run, tabulate, *args) -> list[dict]:
+    """``run(*args, log=...)`` between two readings of the load average (these machines are
+    shared), its progress lines indented; prints ``tabulate(records)`` and returns the
+    records."""
     print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
     t0 = time.monotonic()
-    records = run_session(chapters, log=lambda s: print("  " + s, flush=True))
-    print(table(records))
+    records = run(*args, log=lambda s: print("  " + s, flush=True))
+    print(tabulate(records))
     print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())}; "
           f"session took {time.monotonic() - t0:.0f} s")
+    return records
 
 
 if __name__ == "__main__":

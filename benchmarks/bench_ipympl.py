@@ -31,10 +31,8 @@ pole-zero, modes and wind-model explorers).
 from __future__ import annotations
 
 import json
-import os
 import statistics
 import sys
-import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -242,12 +240,7 @@ def main(argv=None) -> None:
     names = list(argv) if argv else list(DEFAULT)
     print(f"The live figure's transport in a real JupyterLab: image widget against ipympl "
           f"{ipympl.__version__} (targets: >= 8 distinct frames/s, median lag < 100 ms)")
-    print(f"load average before: {', '.join(f'{x:.2f}' for x in os.getloadavg())}")
-    t0 = time.monotonic()
-    records = run_session(names, log=lambda s: print("  " + s, flush=True))
-    print(table(records))
-    print(f"load average after: {', '.join(f'{x:.2f}' for x in os.getloadavg())}; "
-          f"session took {time.monotonic() - t0:.0f} s")
+    records = bench_drag.timed_session(run_session, table, names)
     (SCRATCH / "records.json").write_text(json.dumps(records, default=str))
 
 
