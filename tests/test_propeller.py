@@ -445,29 +445,29 @@ def test_disk_spectrum_with_per_line_factor():
     b = load_spectrum(tiny.replace(sears="none"), [0.0, 3.0], sigma=1.0, scale=15.0)
     np.testing.assert_allclose(a.psd, b.psd, rtol=1e-5)
     np.testing.assert_allclose(a.variance, b.variance, rtol=1e-5)
-    # real loads: the spectrum is even in f (H(-f) = H*(f) is kept line by line)
-    f = np.array([-4.2, -0.7, 0.7, 4.2])
-    S = load_spectrum(prop, f, sigma=1.0, scale=15.0)
-    np.testing.assert_allclose(S.psd, S.psd[:, ::-1], rtol=1e-12)
     # the variance (a k_x integral on one side, doubled by that symmetry) against the f
     # integral of the spectrum on Gauss-Legendre panels broken at the blade-frequency cusps; the
     # same panels applied to the quasi-static spectrum, whose variance the two-sided k_x
     # integral gives, measure the panel rule's error, and the smooth bounded factor S cannot
-    # make it more than a few times larger
+    # make it more than a few times larger. One call per factor: the variance does not depend
+    # on the output frequencies asked for, and four more of them, in +-pairs, serve the
+    # evenness check
     edges = np.array([0, 0.003, 0.01, 0.03, 0.1, 0.3, 1, 2, 3, 4.5, 6, 7.5, 9, 12, 15, 18, 24,
                       36])
     x, w = np.polynomial.legendre.leggauss(8)
     nodes = (0.5 * np.diff(edges)[:, None] * (x + 1) + edges[:-1, None]).ravel()
     weights = (0.5 * np.diff(edges)[:, None] * w).ravel()
-    errors = []
-    for p_ in (quasi, prop):
-        S = load_spectrum(p_, nodes, sigma=1.0, scale=15.0)
-        errors.append(np.abs(2 * S.psd[[0, 2, 5]] @ weights / S.variance[[0, 2, 5]] - 1))
+    pairs = np.array([-4.2, -0.7, 0.7, 4.2])
+    S_q = load_spectrum(quasi, nodes, sigma=1.0, scale=15.0)
+    S_p = load_spectrum(prop, np.concatenate([nodes, pairs]), sigma=1.0, scale=15.0)
+    # real loads: the spectrum is even in f (H(-f) = H*(f) is kept line by line)
+    even = S_p.psd[:, nodes.size:]
+    np.testing.assert_allclose(even, even[:, ::-1], rtol=1e-12)
+    errors = [np.abs(2 * S.psd[[0, 2, 5], :nodes.size] @ weights / S.variance[[0, 2, 5]] - 1)
+              for S in (S_q, S_p)]
     assert np.all(errors[1] < 3 * errors[0] + 1e-6)
     # and the factor lowers every load's variance (|S| < 1 away from f = 0)
-    qv = load_spectrum(quasi, [0.0], sigma=1.0, scale=15.0).variance
-    pv = load_spectrum(prop, [0.0], sigma=1.0, scale=15.0).variance
-    assert np.all(pv[[0, 2, 3, 5]] < qv[[0, 2, 3, 5]])
+    assert np.all(S_p.variance[[0, 2, 3, 5]] < S_q.variance[[0, 2, 3, 5]])
 
 
 def test_per_line_sears_keeps_conjugate_symmetry_and_tends_to_quasi_static():
