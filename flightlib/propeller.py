@@ -29,6 +29,7 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
+from functools import lru_cache
 
 import numpy as np
 from scipy.special import jv
@@ -652,8 +653,13 @@ def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: in
     return np.rint(np.fft.fftfreq(n, 1.0 / n)).astype(int), np.fft.fft(z, axis=-1) / n
 
 
+@lru_cache(maxsize=16)
 def _split_harmonics(prop, n_theta=64):
-    """Azimuth harmonics of the quasi-static kernel's lift and drag parts on one set of l."""
+    """Azimuth harmonics of the quasi-static kernel's lift and drag parts on one set of l.
+
+    They depend on the propeller alone (a frozen object), not on the wave, so they are kept
+    for the last few propellers (a wave-number sweep asks for them at every wave vector),
+    read-only."""
     l, h_lift = azimuth_harmonics(prop, n_theta=n_theta, part="lift")
     l_d, h_drag = azimuth_harmonics(prop, n_theta=n_theta, part="drag")
     index = {int(x): i for i, x in enumerate(l)}
@@ -661,6 +667,8 @@ def _split_harmonics(prop, n_theta=64):
     for i, x in enumerate(l_d):                # the drag part's harmonics are among the lift's
         if int(x) in index:
             drag[:, :, index[int(x)]] = h_drag[:, :, i]
+    for array in (l, h_lift, drag):
+        array.setflags(write=False)
     return l, h_lift, drag
 
 
