@@ -122,7 +122,8 @@ _B747_CONTROL_NONDIMENSIONAL = {
 }
 
 #: Etkin & Reid's printed longitudinal system matrix for x = [u, w, q, theta] (4 figures),
-#: as quoted in the project notes (D.3); used as a cross-check of the rebuild.
+#: typed separately from memory of the book (not verified against a copy here); used as a
+#: cross-check of the rebuild.
 B747_PRINTED_LONGITUDINAL_A = np.array([
     [-0.006868, 0.01395, 0.0, -9.81],
     [-0.09055, -0.3151, 235.9, 0.0],
@@ -296,10 +297,11 @@ def third_oscillatory_example(M_w: float = 0.0048) -> LongitudinalDerivatives:
     """A constructed aft-c.g. aircraft with a third oscillatory mode (McLean 3.2.3).
 
     X_u = -0.02, X_w = 0.05, Z_u = -0.2, Z_w = -0.5 [1/s], M_u = 0.002, M_w [1/(m s)],
-    M_q = -2.0 [1/s], U0 = 100 m/s (project notes D.5). As M_w rises from negative values the
-    short period turns real, then the phugoid, then a short-period and a phugoid real root
-    merge into the third oscillatory pair (`mode_sensitivity.root_coalescences` finds the
-    three values; the modes chapter prints them); at M_w* = M_u Z_w/Z_u = 0.005 a real root
+    M_q = -2.0 [1/s], U0 = 100 m/s (a set constructed for this companion). As M_w rises from
+    negative values the short period turns real, then the phugoid, then a short-period and a
+    phugoid real root merge into the third oscillatory pair
+    (`mode_sensitivity.root_coalescences` finds the three values; the modes chapter prints
+    them); at M_w* = M_u Z_w/Z_u = 0.005 a real root
     turns positive. Illustrative, not a real aircraft.
 
     Examples

@@ -63,7 +63,7 @@ def test_first_order_hand_values():
 
 def test_second_order_hand_values():
     # zeta = 0.1: first peak of omega_n h at omega_n t = atan(sqrt(1-z^2)/z)/sqrt(1-z^2);
-    # notes C21 give 0.8626 at 1.478 (4 figures)
+    # by hand, 0.8626 at 1.478 (4 figures)
     z = 0.1
     wd = np.sqrt(1 - z * z)
     tp = np.arctan(wd / z) / wd

@@ -9,13 +9,13 @@ from hypothesis import strategies as st
 from flightlib import mode_sensitivity as MS
 from flightlib import modes as M
 
-# the conventional constructed set of tests/test_modes.py (notes D.5 at M_w = -0.05)
+# the conventional constructed set of tests/test_modes.py (at M_w = -0.05)
 CONV = M.LongitudinalDerivatives(X_u=-0.02, X_w=0.05, Z_u=-0.2, Z_w=-0.5, M_u=0.002,
                                  M_w=-0.05, M_q=-2.0, U0=100.0)
 
 
 def test_eigenvalue_sensitivity_against_finite_differences():
-    # notes D.6: d lambda_i/d a_jk = (w_i^H e_j)(e_k^T v_i)/(w_i^H v_i)
+    # first-order eigenvalue sensitivity: d lambda_i/d a_jk = (w_i^H e_j)(e_k^T v_i)/(w_i^H v_i)
     A = M.longitudinal_matrix(CONV)
     s = MS.eigenvalue_sensitivity(A)
     for j in range(4):

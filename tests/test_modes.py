@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 from flightlib import mode_sensitivity as MS
 from flightlib import modes as M
 
-# A constructed, conventional set (two well separated complex pairs); values from the
-# project notes D.5 at M_w = -0.05.
+# A constructed, conventional set (two well separated complex pairs): the set of
+# flightlib.aircraft.third_oscillatory_example at M_w = -0.05.
 CONV = M.LongitudinalDerivatives(X_u=-0.02, X_w=0.05, Z_u=-0.2, Z_w=-0.5, M_u=0.002,
                                  M_w=-0.05, M_q=-2.0, U0=100.0)
 LAT = M.LateralDerivatives(Y_v=-0.1, L_beta=-5.0, L_p=-1.0, L_r=0.3, N_beta=1.0, N_p=-0.05,
@@ -35,7 +35,7 @@ def test_lateral_matrix_places_mclean_terms():
 
 
 def test_quartic_closed_form_is_the_characteristic_polynomial_symbolically():
-    # McLean (3.6) with the coefficients of notes D.2, derived here with sympy from (3.1)
+    # McLean (3.6) with its coefficients derived here with sympy from (3.1)
     Xu, Xw, Zu, Zw, Mu, Mw, Mq, U, g, lam = sp.symbols("Xu Xw Zu Zw Mu Mw Mq U g lam")
     A = sp.Matrix([[Xu, Xw, 0, -g], [Zu, Zw, U, 0], [Mu, Mw, Mq, 0], [0, 0, 1, 0]])
     charpoly = sp.Poly((lam * sp.eye(4) - A).det(), lam).all_coeffs()
@@ -50,7 +50,7 @@ def test_quartic_closed_form_is_the_characteristic_polynomial_symbolically():
 @settings(deadline=None, max_examples=25)
 @given(st.lists(st.floats(-1.0, 1.0), min_size=8, max_size=8))
 def test_quartic_round_trip_derivatives_matrix_quartic_roots(v):
-    # derivative -> matrix -> quartic -> roots equals eig(A) (notes D.2 round trip)
+    # derivative -> matrix -> quartic -> roots equals eig(A) (a round trip)
     d = M.LongitudinalDerivatives(X_u=-0.05 * abs(v[0]), X_w=0.05 * v[1], Z_u=-0.3 * abs(v[2]),
                                   Z_w=-1.0 * abs(v[3]) - 0.1, M_u=0.002 * v[4],
                                   M_w=-0.01 * abs(v[5]), M_q=-2 * abs(v[6]) - 0.1,
@@ -128,7 +128,7 @@ def _pairs(d):
 
 
 def test_third_mode_sweep_pair_counts_and_names():
-    # notes D.5: complex pairs versus M_w go 2, 1, 0, 1
+    # complex pairs versus M_w go 2, 1, 0, 1 (McLean 3.2.3)
     base = CONV
     counts = [_pairs(base.replace(M_w=v)) for v in (-0.05, -0.005, 0.0046, 0.0048)]
     assert counts == [2, 1, 0, 1]
@@ -164,7 +164,7 @@ def test_tuck_names_and_boundary():
 
 
 def test_aft_cg_instability_at_m_w_star():
-    # notes D.5: instability onset at M_w* = M_u Z_w / Z_u = 0.005
+    # instability onset at M_w* = M_u Z_w / Z_u = 0.005 (a4 = 0 in closed form)
     found = MS.stability_boundary(CONV, "M_w", 0.0048, 0.006)
     assert found == pytest.approx(0.002 * -0.5 / -0.2, rel=1e-9)
 

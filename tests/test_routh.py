@@ -60,7 +60,7 @@ def test_quintic_test_functions_match_etkin_forms():
 
 
 def test_test_functions_are_hurwitz_determinants():
-    # F2 = Delta2, F3 = Delta3 (cubic, quartic), quintic F4 = B Delta4 (notes C19)
+    # F2 = Delta2, F3 = Delta3 (cubic, quartic), quintic F4 = B Delta4
     quartic = [1.0, 4.0, 8.0, 6.0, 2.0]
     F, H = routh_test_functions(quartic), hurwitz_determinants(quartic)
     assert np.allclose(F[2:4], H[1:3], rtol=1e-12)  # determinants by LU: rounding only

@@ -127,7 +127,7 @@ def test_transform_equals_laplace_on_imaginary_axis():
 
 
 def test_laplace_transform_numeric_rows():
-    # Table 2.3 items 13 and 14 at s = 2, 3.5 with a = -0.7, b = 1.3 (the notes' check).
+    # Table 2.3 items 13 and 14 at s = 2, 3.5 with a = -0.7, b = 1.3.
     a, b = -0.7, 1.3
     t = np.linspace(0, 80, 160001)
     s = np.array([2.0, 3.5])
@@ -171,7 +171,7 @@ def test_heaviside_reproduces_etkin_2_5_5():
 @pytest.mark.parametrize(
     ("den_roots", "closed_form"),
     [
-        ([0, 0, -1], lambda t: t - 1 + np.exp(-t)),  # notes A13, verified by hand
+        ([0, 0, -1], lambda t: t - 1 + np.exp(-t)),  # verified by hand
         ([-1, -1, -1], lambda t: t**2 * np.exp(-t) / 2),  # Table 2.3 item 12, n = 3
         ([-0.5] * 4, lambda t: t**3 * np.exp(-0.5 * t) / 6),  # item 12, n = 4
         ([0, 0, 0, 0], lambda t: t**3 / 6),  # item 7, n = 4
@@ -276,7 +276,7 @@ def test_heaviside_bad_input(num, den, match):
 
 
 def test_final_value_static_deflection():
-    # Notes A9: 1/(s (s^2 + 2 zeta wn s + wn^2)) -> 1/wn^2.
+    # final-value theorem (2.3,17): 1/(s (s^2 + 2 zeta wn s + wn^2)) -> 1/wn^2.
     zeta, wn = 0.3, 2.5
     assert tr.final_value([1.0], [1.0, 2 * zeta * wn, wn**2, 0.0]) == pytest.approx(1 / wn**2)
 
@@ -302,7 +302,7 @@ def test_final_value_refuses_where_theorem_fails(den, match):
 
 
 def test_initial_value():
-    assert tr.initial_value([1.0, 2.0], [1.0, 4.0, 3.0]) == 1.0  # notes A9
+    assert tr.initial_value([1.0, 2.0], [1.0, 4.0, 3.0]) == 1.0  # (2.3,18)
     assert tr.initial_value([1.0], [1.0, 4.0, 3.0]) == 0.0
     assert tr.initial_value([3.0, 1.0], [2.0, 4.0, 3.0]) == 1.5
     with pytest.raises(ValueError, match="impulse"):
@@ -404,7 +404,7 @@ def test_laplace_table_row_symbolically(item):
 
 
 def test_derivative_theorem_second_order():
-    # Notes A7: x = e^{-t} cos 2t; L[x''] = s^2 xbar - s x(0) - x'(0).
+    # (2.3,15): x = e^{-t} cos 2t; L[x''] = s^2 xbar - s x(0) - x'(0).
     import sympy as sp
 
     t, s = sp.symbols("t s", positive=True)
@@ -416,7 +416,7 @@ def test_derivative_theorem_second_order():
 
 
 def test_integral_theorem():
-    # Notes A8: y = int_0^t sin = 1 - cos t, ybar = xbar / s = 1/(s (s^2 + 1)).
+    # (2.3,16): y = int_0^t sin = 1 - cos t, ybar = xbar / s = 1/(s (s^2 + 1)).
     t = np.linspace(0, 30, 3001)
     y = tr.heaviside_inverse([1.0], [1.0, 0.0, 1.0, 0.0], t)
     np.testing.assert_allclose(y, 1 - np.cos(t), atol=1e-13)
