@@ -29,7 +29,6 @@ from __future__ import annotations
 import dataclasses
 import math
 from dataclasses import dataclass, field
-from functools import lru_cache
 
 import numpy as np
 from scipy.special import jv
@@ -603,27 +602,23 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
     st = blade_state(prop)
     eta, wq = st.eta[:, None], st.weight
     sa, ca = math.sin(prop.alpha_T), math.cos(prop.alpha_T)
-    stack = k.ndim == 2
-    out = np.zeros((k.shape[0], 6, 3, t1.size) if stack else (6, 3, t1.size), dtype=complex)
+    stack = np.atleast_2d(k)                                             # (n, 3)
+    out = np.zeros((stack.shape[0], 18, t1.size), dtype=complex)
+    kx, ky, kz = (stack[:, i, None, None] for i in range(3))
     for m in range(prop.blades):
         th = t1 + 2 * np.pi * m / prop.blades
         h = perturbation_matrix(prop, th, state=st)                     # (6, 3, n_eta, n_t)
         x = prop.advance_ratio * t1[None, :] + eta * np.sin(th) * sa
         y, z = eta * np.cos(th), eta * np.sin(th) * ca
-        if not stack:
-            phase = np.exp(1j * (2 * np.pi * (k[0] * x + k[1] * y + k[2] * z) + f_i * t1))
-            out += np.einsum("rjqt,qt,q->rjt", h, phase, wq)
-            continue
-        kx, ky, kz = (k[:, i, None, None] for i in range(3))
         phase = np.exp(1j * (2 * np.pi * (kx * x + ky * y + kz * z) + f_i * t1))  # (n, q, t)
-        # the same sum over the radial nodes q, the real kernel times the real and imaginary
-        # parts of the weighted phase (einsum's own loops: as fast as a batched matrix product
-        # here, and it never waits on a second BLAS thread)
+        # the sum over the radial nodes q, the real kernel times the real and imaginary parts
+        # of the weighted phase (einsum's own loops: as fast as a batched matrix product here)
         hf = h.reshape(18, -1, t1.size)                                 # (18, q, t)
         pw = phase * wq[:, None]
         out += (np.einsum("fqt,nqt->nft", hf, pw.real)
-                + 1j * np.einsum("fqt,nqt->nft", hf, pw.imag)).reshape(out.shape)
-    return out
+                + 1j * np.einsum("fqt,nqt->nft", hf, pw.imag))
+    out = out.reshape(stack.shape[0], 6, 3, t1.size)
+    return out if k.ndim == 2 else out[0]
 
 
 def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: int = 256):
@@ -653,13 +648,15 @@ def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: in
     return np.rint(np.fft.fftfreq(n, 1.0 / n)).astype(int), np.fft.fft(z, axis=-1) / n
 
 
-@lru_cache(maxsize=16)
 def _split_harmonics(prop, n_theta=64):
     """Azimuth harmonics of the quasi-static kernel's lift and drag parts on one set of l.
 
     They depend on the propeller alone (a frozen object), not on the wave, so they are kept
-    for the last few propellers (a wave-number sweep asks for them at every wave vector),
-    read-only."""
+    in its cache with its blade state (a wave-number sweep asks for them at every wave
+    vector), read-only."""
+    key = ("split harmonics", n_theta)
+    if key in prop._cache:
+        return prop._cache[key]
     l, h_lift = azimuth_harmonics(prop, n_theta=n_theta, part="lift")
     l_d, h_drag = azimuth_harmonics(prop, n_theta=n_theta, part="drag")
     index = {int(x): i for i, x in enumerate(l)}
@@ -669,7 +666,8 @@ def _split_harmonics(prop, n_theta=64):
             drag[:, :, index[int(x)]] = h_drag[:, :, i]
     for array in (l, h_lift, drag):
         array.setflags(write=False)
-    return l, h_lift, drag
+    prop._cache[key] = (l, h_lift, drag)
+    return prop._cache[key]
 
 
 def _reduced_frequency(prop, f_local):
@@ -979,13 +977,10 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
             ff[i:i + chunk, None, None] + l, (ff[i:i + chunk].size, P.size, l.size))))
          .sum(axis=-1) for i in range(0, ff.size, chunk)], axis=-1) / (2 * np.pi * lam)
     kxs, wkx = _geometric_nodes(1e-3 * ka[0], 20 * ka[-1], 24)
-    if per_line:
-        # A_{-p}(-k) = conj A_p(k) (S(-k) = conj S(k)) and Phi(-k) = Phi(k), so the sum over
-        # the lines of the integrand is even in k_x: integrate k_x > 0 and double
-        kx_all, w_all = kxs, 2 * wkx
-    else:
-        kx_all = np.concatenate([-kxs[::-1], kxs])
-        w_all = np.concatenate([wkx[::-1], wkx])
+    # the kernel is real, so A_{-p}(-k) = conj A_p(k) (with the per-line factor too, since
+    # S(-k) = conj S(k)), and Phi(-k) = Phi(k): the sum over the lines of the integrand is even
+    # in k_x, so k_x > 0 is integrated and doubled
+    kx_all, w_all = kxs, 2 * wkx
     n = P[:, None] + l[None, :]
     var = sum(np.einsum("rkp,k->r", G(np.repeat(kx_all[i:i + chunk, None], P.size, axis=1),
                                       *forms(2 * np.pi * lam * kx_all[i:i + chunk, None, None]

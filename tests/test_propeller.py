@@ -243,8 +243,8 @@ def test_fig3_periodicity_of_the_propeller():
 
 
 def test_stacked_wave_vectors_give_the_responses_one_by_one():
-    # the kernel evaluated once for a stack of wave vectors, the radial sum as a matrix
-    # product: the same sums in another order, so equal to rounding
+    # a stack of wave vectors is one call (the kernel evaluated once); each row must be the
+    # response to its own wave vector alone, to rounding (einsum may order a sum by size)
     rng = np.random.default_rng(5)
     k = rng.normal(scale=[0.3, 2.0, 2.0], size=(7, 3))
     t = np.linspace(0, 2 * np.pi, 40)
