@@ -23,10 +23,13 @@ browser needs the other core meanwhile. Two things were seen to cost far more th
 arithmetic. A numpy matrix product (``@``, ``dot``) goes to OpenBLAS, which for a
 matrix-vector product of a few thousand elements wakes its second thread; that thread then
 spins for tens of milliseconds after the call, and waits for a core when the machine is busy
-(10 ms for a 361 x 19 product, against 0.05 ms on one thread): write such sums as
-``np.einsum`` in ``compute``. And a text whose string changes at every frame is laid out
-glyph by glyph by matplotlib (some 40 us a glyph): keep what does not change in static
-texts, which the blitted background holds, and animate only the numbers.
+(10 ms for a 361 x 19 product, against 0.05 ms on one thread). The fix is the kernel's
+environment, ``OPENBLAS_NUM_THREADS=1``, which the Makefile exports and ``binder/postBuild``
+writes into the ``python3`` kernel spec; a kernel started without it (the library installed
+on its own) stays fast where ``compute`` writes its per-frame sums as ``np.einsum``, as the
+propeller explorer does. And a text whose string changes at every frame is laid out glyph by
+glyph by matplotlib (some 40 us a glyph): keep what does not change in static texts, which
+the blitted background holds, and animate only the numbers.
 """
 
 from __future__ import annotations
