@@ -970,7 +970,9 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
         return _forms(disk, _lift_integrals(disk, met))
 
     kx = (ff[:, None] - P[None, :]) / (2 * np.pi * lam)                  # (n_f, n_p)
-    chunk = 8 if per_line else 64
+    # frequencies per block; the per-line block holds (n, 6, 3, p, l, k_a) complex integrals,
+    # and 4 at a time took 2.8 s of CPU for chapter 5's 41 frequencies against 3.35 s with 8
+    chunk = 4 if per_line else 64
     l = disk["l"]
     psd = np.concatenate(
         [G(kx[i:i + chunk], *forms(np.broadcast_to(

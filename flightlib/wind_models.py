@@ -28,7 +28,7 @@ from functools import cached_property
 
 import numpy as np
 from scipy.integrate import solve_ivp
-from scipy.interpolate import CubicSpline
+from scipy.interpolate import CubicSpline, PPoly
 
 from ._validation import (
     as_array,
@@ -114,9 +114,16 @@ class ShapingFilter:
 
     @cached_property
     def _spline(self):
+        """One piecewise cubic whose columns are a0, a1, b0, b1 (the cubic splines) and db1/dh
+        (their derivative's b1 column, a quadratic, with a zero cubic coefficient), so that
+        each call of `coefficients` is one evaluation: the integrators make some 10^5 of them
+        in chapter 6. The zero term adds exactly zero, so db1 is the derivative's own value."""
         values = np.stack([self.a0, self.a1, self.b0, self.b1], axis=-1)
         spline = CubicSpline(self.altitudes, values)
-        return spline, spline.derivative()
+        slope = spline.derivative().c[..., 3:]                    # (3, pieces, 1)
+        c = np.concatenate([spline.c, np.concatenate([np.zeros_like(slope[:1]), slope])],
+                           axis=-1)                               # (4, pieces, 5)
+        return PPoly(c, spline.x)
 
     def coefficients(self, h, *, check: bool = True) -> dict:
         """a0, a1, b0, b1 and db1/dh at altitude(s) ``h`` [km] (clamped to the knot range).
@@ -127,11 +134,8 @@ class ShapingFilter:
         if as_flag(check, "check"):
             h = as_array(h, "h")
         hh = np.clip(np.asarray(h, dtype=float), self.altitudes[0], self.altitudes[-1])
-        spline, slope = self._spline
-        v = spline(hh)
-        out = {k: v[..., i] for i, k in enumerate(("a0", "a1", "b0", "b1"))}
-        out["db1"] = slope(hh)[..., 3]
-        return out
+        v = self._spline(hh)
+        return {k: v[..., i] for i, k in enumerate(("a0", "a1", "b0", "b1", "db1"))}
 
     def matrices(self, h, *, check: bool = True):
         """State matrices A(h) (shape (..., 2, 2)) and B(h) (shape (..., 2)) of the realization

@@ -440,9 +440,10 @@ def test_disk_spectrum_with_per_line_factor():
     quasi = PROP.replace(sears="none")
     # a chord 1e-6 of the standard one: every reduced frequency -> 0, S -> 1 and the spectrum
     # is the quasi-static one, to S = 1 - O(k log k) with k ~ 1e-6 x (f + 2) x 0.1
+    # (the lines to |p| = 6 on both sides: the limit holds line by line)
     tiny = prop.replace(chord=prop.chord * 1e-6)
-    a = load_spectrum(tiny, [0.0, 3.0], sigma=1.0, scale=15.0)
-    b = load_spectrum(tiny.replace(sears="none"), [0.0, 3.0], sigma=1.0, scale=15.0)
+    a = load_spectrum(tiny, [0.0, 3.0], sigma=1.0, scale=15.0, p_max=6)
+    b = load_spectrum(tiny.replace(sears="none"), [0.0, 3.0], sigma=1.0, scale=15.0, p_max=6)
     np.testing.assert_allclose(a.psd, b.psd, rtol=1e-5)
     np.testing.assert_allclose(a.variance, b.variance, rtol=1e-5)
     # the variance (a k_x integral on one side, doubled by that symmetry) against the f
@@ -451,15 +452,18 @@ def test_disk_spectrum_with_per_line_factor():
     # integral gives, measure the panel rule's error, and the smooth bounded factor S cannot
     # make it more than a few times larger. One call per factor: the variance does not depend
     # on the output frequencies asked for, and four more of them, in +-pairs, serve the
-    # evenness check
+    # evenness check. Both sides keep the lines to |p| = 18 (six blade orders): the variance
+    # and the f integral are compared for one set of lines, and the panels reach 18 orders
+    # beyond the last of them (the default, lines to |p| = 42 for f up to 36, would end the
+    # panels before its last lines and cost twice as much)
     edges = np.array([0, 0.003, 0.01, 0.03, 0.1, 0.3, 1, 2, 3, 4.5, 6, 7.5, 9, 12, 15, 18, 24,
                       36])
     x, w = np.polynomial.legendre.leggauss(8)
     nodes = (0.5 * np.diff(edges)[:, None] * (x + 1) + edges[:-1, None]).ravel()
     weights = (0.5 * np.diff(edges)[:, None] * w).ravel()
     pairs = np.array([-4.2, -0.7, 0.7, 4.2])
-    S_q = load_spectrum(quasi, nodes, sigma=1.0, scale=15.0)
-    S_p = load_spectrum(prop, np.concatenate([nodes, pairs]), sigma=1.0, scale=15.0)
+    S_q = load_spectrum(quasi, nodes, sigma=1.0, scale=15.0, p_max=18)
+    S_p = load_spectrum(prop, np.concatenate([nodes, pairs]), sigma=1.0, scale=15.0, p_max=18)
     # real loads: the spectrum is even in f (H(-f) = H*(f) is kept line by line)
     even = S_p.psd[:, nodes.size:]
     np.testing.assert_allclose(even, even[:, ::-1], rtol=1e-12)
