@@ -863,8 +863,9 @@ def mutations(entry: Entry):
         yield a, f"mismatch-{b}", np.array(value)[..., :-1], (a, b)
 
 
-CASES = [pytest.param(entry, name, value, names, id=f"{entry.id}-{name}-{kind}")
-         for entry in TABLE for name, kind, value, names in mutations(entry)]
+#: The spoiled calls of each entry, with their labels ``"<argument>-<kind>"``.
+CASES = {entry.id: [(f"{name}-{kind}", name, value, names)
+                    for name, kind, value, names in mutations(entry)] for entry in TABLE}
 
 
 @pytest.fixture(autouse=True)
@@ -892,19 +893,43 @@ def test_valid_call_gives_a_finite_result(entry):
     assert _finite(entry.func(**entry.valid)), f"{entry.id} returned NaN or inf on valid input"
 
 
-@pytest.mark.parametrize(("entry", "name", "value", "names"), CASES)
-def test_bad_argument_is_refused_by_name(entry, name, value, names):
+def _refusal_problem(entry: Entry, name, value, names) -> str | None:
+    """What is wrong with how ``entry`` treats its argument ``name`` spoilt to ``value``, or
+    None if the call raised ValueError or TypeError naming the argument. A warning counts as
+    wrong too: pytest makes it an exception, which is reported with its type."""
     pattern = "|".join(rf"(?<![A-Za-z0-9_]){re.escape(n)}(?![A-Za-z0-9_])" for n in names)
-    kwargs = {**entry.valid, name: value}
+    call = f"{entry.id}({name}={value!r:.60})"
     try:
-        result = entry.func(**kwargs)
+        result = entry.func(**{**entry.valid, name: value})
     except (ValueError, TypeError) as exc:
-        assert re.search(pattern, str(exc)), (
-            f"{entry.id}({name}={value!r:.60}) raised {type(exc).__name__} without naming "
-            f"{' or '.join(names)}: {exc}")
-    else:
-        pytest.fail(f"{entry.id}({name}={value!r:.60}) returned {result!r:.80} instead of "
-                    f"raising ValueError or TypeError")
+        if re.search(pattern, str(exc)):
+            return None
+        return f"{call} raised {type(exc).__name__} without naming {' or '.join(names)}: {exc}"
+    except Exception as exc:                 # any other exception is the finding
+        return f"{call} raised {type(exc).__name__} instead of ValueError or TypeError: {exc}"
+    return f"{call} returned {result!r:.80} instead of raising ValueError or TypeError"
+
+
+@pytest.mark.parametrize("entry", TABLE, ids=[e.id for e in TABLE])
+def test_bad_argument_is_refused_by_name(entry):
+    """Each spoiled call of the entry (one test per entry rather than one per call: pytest's
+    own cost per test was most of the time of some 5 000 tests) is refused by name; every
+    failing call is listed."""
+    cases = CASES[entry.id]
+    problems = [p for _, name, value, names in cases
+                if (p := _refusal_problem(entry, name, value, names)) is not None]
+    assert not problems, (f"{len(problems)} of {len(cases)} spoiled calls not refused by name:\n"
+                          + "\n".join(problems))
+
+
+def test_every_entry_has_spoiled_calls():
+    """The grouping loses no case: each entry with a checked argument has its spoiled calls,
+    under distinct labels."""
+    for entry in TABLE:
+        labels = [label for label, *_ in CASES[entry.id]]
+        assert len(set(labels)) == len(labels), (entry.id, labels)
+        if set(entry.valid) - set(entry.unchecked):
+            assert labels, f"{entry.id}: no spoiled call"
 
 
 def _public_callables(module_name):
