@@ -37,14 +37,15 @@ FILE_NAME = re.compile(r"^\S*\.(png|jpe?g|gif|svg|webp)$", re.IGNORECASE)
 
 #: Marks the twins of highlighted code tokens, typeset equations and table cells for the
 #: colour-contrast rule. A chapter page has some 27 000 such elements (pygments' token spans,
-#: MathJax's glyph boxes) in about 200 distinct styles, and checking each one took three quarters of
-#: axe's time; the ledger's table has 1 800 cells and rows in 11 keys (below) (its contrast check
-#: took 4.6 s, now 0.8 s). WCAG's contrast ratio depends only on the text's colour, its background,
-#: its size and weight (large text has a lower threshold), and on what fades it (opacity, text
-#: shadow); an element whose key of exactly these, and tag, was seen before on the page is marked,
-#: and axe checks one element of each key. Every other element of the page, and every other rule on
-#: every element, is checked as before. ``test_contrast_sample_still_sees_one_bad_token`` shows that
-#: a single badly coloured token or table cell among its twins is still found.
+#: MathJax's glyph boxes) in about 200 distinct styles, and checking each one took three quarters
+#: of axe's time; the ledger's table has 1 800 cells and rows in 11 keys of those below (its
+#: contrast check took 4.6 s, now 0.8 s). WCAG's contrast ratio depends only on the text's colour,
+#: its background, its size and weight (large text has a lower threshold), and on what fades it
+#: (opacity, text shadow); an element whose key of exactly these, and tag, was seen before on the
+#: page is marked, and axe checks one element of each key. Every other element of the page, and
+#: every other rule on every element, is checked as before.
+#: ``test_contrast_sample_still_sees_one_bad_token`` shows that a single badly coloured token or
+#: table cell among its twins is still found.
 MARK_CONTRAST_TWINS = """() => {
   const key = (el) => {
     const s = getComputedStyle(el);
