@@ -54,14 +54,16 @@ book: $(STAMP) $(MATHJAX)
 #   book       the book build, executing every chapter (jupyter-cache keeps it between runs)
 #   nbval      every chapter executed again by nbval, outputs compared with the book's
 #   browser    tests of the built book: its executed notebooks, then the pages in Chromium
-# Two stages run side by side where one of them mostly waits on a single kernel: unit beside
-# book, then nbval beside browser (each pair's output is printed whole when it ends, -O). No
-# pair runs two Jupyter kernels at once: unit and browser start none, and with two kernels at
-# once a kernel was seen to go idle with its client still waiting for a reply (a hang until
-# the cell timeout).
+# Stages run side by side in pairs: the book build (one kernel at a time, then Sphinx) beside the
+# unit tests and then lint, and nbval (one kernel) beside the browser stage (Chromium); each
+# pair's output is printed whole when it ends (-O). The unit tests run in one pytest process
+# here: two xdist workers beside the book made three busy processes on two cores, and cost
+# each worker its own collection; make test took 188 s and 358 CPU-s that way, 174 s and
+# 321 CPU-s with one process (`make unit` alone still uses two workers). No pair runs two
+# Jupyter kernels at once: unit and browser start none, and with two kernels at once a kernel
+# was seen to go idle with its client still waiting for a reply (a hang until the cell timeout).
 test: preflight $(STAMP)
-	$(MAKE) --no-print-directory lint
-	$(MAKE) --no-print-directory -j2 -O unit book
+	$(MAKE) --no-print-directory -j2 -O book unit lint UNIT_WORKERS=-n0
 	$(MAKE) --no-print-directory -j2 -O nbval browser
 
 # stdlib only, so it runs with the system python before the venv is made
@@ -69,9 +71,11 @@ preflight:
 	@$(PYTHON) -m book.tooling preflight
 
 # No test here starts a kernel, so two pytest-xdist workers may share them out (a module stays
-# on one worker, so module fixtures such as the Jupyter server and the wheel are made once).
+# on one worker, so module fixtures such as the Jupyter server and the wheel are made once);
+# make test runs them in one process beside the book build (UNIT_WORKERS=-n0, above).
+UNIT_WORKERS ?= -n 2 --dist loadfile
 unit: $(STAMP)
-	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book and not pdf and not lab" -n 2 --dist loadfile
+	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book and not pdf and not lab" $(UNIT_WORKERS)
 
 # only the test modules that have such tests are collected (collecting all takes seconds)
 BOOK_TESTS = $(shell grep -l -E "mark\.(book|browser)\b" tests/test_*.py)
