@@ -967,7 +967,7 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
     def forms(met):                   # the quadratic forms at met = frequency of each term
         if not per_line:
             return disk["forms"]
-        return _forms(disk, _lift_integrals(disk, met))
+        return _forms(disk, _integrals_at(disk, met))
 
     kx = (ff[:, None] - P[None, :]) / (2 * np.pi * lam)                  # (n_f, n_p)
     # frequencies per block; the per-line block holds (n, 6, 3, p, l, k_a) complex integrals,
@@ -998,7 +998,7 @@ def _disk_integrals(prop, P):
     largest Bessel order / 2 pi, cycles per R), the harmonics l, the blade number, the
     integrals ``I[r, j, p, l, k] = integral h^l(eta) J_(p+l)(2 pi k_a eta) d eta`` of the whole
     kernel (quasi-static or 1/rev modulus) or, for ``sears="per-line"``, of its drag part, with
-    what `_lift_integrals` needs to add the lift part at any frequency; and, when no factor
+    what `_integrals_at` needs to add the lift part at any frequency; and, when no factor
     depends on frequency, the quadratic forms of `_forms`.
     """
     fine = prop.replace(n_radial=max(prop.n_radial, 48))
@@ -1018,16 +1018,18 @@ def _disk_integrals(prop, P):
     if per_line:
         disk.update(h_lift=h_lift, J=J, c=_reduced_frequency(fine, 1.0))
     else:
-        disk["forms"] = _forms(disk, 0.0)
+        disk["forms"] = _forms(disk, disk["I"])
     return disk
 
 
-def _lift_integrals(disk, met):
-    """Lift part of the radial integrals with the per-line factor, shape (n, 6, 3, p, l, ka):
+def _integrals_at(disk, met):
+    """The radial integrals with the per-line factor, shape (n, 6, 3, p, l, ka): the
+    frequency-independent part ``disk["I"]`` (the drag part) plus the lift part
     ``integral h_lift^l(eta) S(met[e, p, l] sigma / 2 V_0) J_(p+l)(2 pi k_a eta) d eta``, where
     met (shape (n, p, l)) is the frequency at which the element meets the term [shaft orders].
-    Sears values are computed once per distinct frequency; one matrix product per (p, l)."""
-    h_lift, J, c = disk["h_lift"], disk["J"], disk["c"]
+    Sears values are computed once per distinct frequency; per (p, l) one real matrix product
+    takes the real and imaginary parts together (J is real), and the sum is written in place."""
+    h_lift, J, c, base = disk["h_lift"], disk["J"], disk["c"], disk["I"]
     met = np.asarray(met, dtype=float)
     values, inverse = np.unique(met, return_inverse=True)
     S = sears(values[:, None] * c)[inverse.reshape(met.shape)]           # (n, p, l, eta)
@@ -1036,12 +1038,15 @@ def _lift_integrals(disk, met):
     for i in range(n_p):
         for j in range(n_l):
             left = h_lift[:, :, j, None, :] * S[None, None, :, i, j, :]     # (6, 3, n, eta)
-            prod = left.reshape(-1, left.shape[-1]) @ J[i, j].T                  # one GEMM
-            out[:, :, :, i, j] = np.moveaxis(prod.reshape(6, 3, n_e, -1), 2, 0)
+            parts = np.concatenate([left.real, left.imag]).reshape(-1, left.shape[-1])
+            prod = (parts @ J[i, j].T).reshape(2, 6, 3, n_e, -1)           # one real GEMM
+            target = np.moveaxis(out[:, :, :, i, j], 0, 2)                  # (6, 3, n, ka) view
+            np.add(base[:, :, i, j, None, :].real, prod[0], out=target.real)
+            target.imag[...] = base[:, :, i, j, None, :].imag + prod[1]
     return out
 
 
-def _forms(disk, lift):
+def _forms(disk, I):
     """Angle-integrated quadratic forms of the lines over the disk-plane wave numbers.
 
     Qa, Qb, Qxc of shape (..., 6, n_p, n_ka) such that the integral over theta_k of
@@ -1050,9 +1055,8 @@ def _forms(disk, lift):
     the wave), and the angle integrals follow from Parseval: the mean of
     |sum_m c_m exp(-j m theta)|^2 is sum_m |c_m|^2. The combination a_v cos + a_w sin has the
     coefficients B j^(p+m) (u[m+1] + w[m-1]) / 2 with u = I_w + j I_v, w = I_w - j I_v, so every
-    phase j^(p+m) cancels. ``lift`` is added to the integrals first.
+    phase j^(p+m) cancels. ``I`` holds the integrals, shape (..., 6, 3, p, l, ka).
     """
-    I = disk["I"] + lift                                          # (..., 6, 3, p, l, ka)
     l, B = disk["l"], disk["B"]
     pos = {int(x): i for i, x in enumerate(l)}
     pairs1 = [(pos[m], pos[m + 1]) for m in pos if m + 1 in pos]  # (l, l + 1)
