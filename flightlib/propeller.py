@@ -971,7 +971,7 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
 
     kx = (ff[:, None] - P[None, :]) / (2 * np.pi * lam)                  # (n_f, n_p)
     # frequencies per block; the per-line block holds (n, 6, 3, p, l, k_a) complex integrals,
-    # and 4 at a time took 2.8 s of CPU for chapter 5's 41 frequencies against 3.35 s with 8
+    # and 4 at a time took 1.74-1.84 s of CPU for chapter 5's 41 frequencies, 8 1.78-2.05 s
     chunk = 4 if per_line else 64
     l = disk["l"]
     psd = np.concatenate(
