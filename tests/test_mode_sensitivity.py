@@ -8,10 +8,10 @@ from hypothesis import strategies as st
 
 from flightlib import mode_sensitivity as MS
 from flightlib import modes as M
+from flightlib.aircraft import third_oscillatory_example
 
 # the conventional constructed set of tests/test_modes.py (at M_w = -0.05)
-CONV = M.LongitudinalDerivatives(X_u=-0.02, X_w=0.05, Z_u=-0.2, Z_w=-0.5, M_u=0.002,
-                                 M_w=-0.05, M_q=-2.0, U0=100.0)
+CONV = third_oscillatory_example(M_w=-0.05)
 
 
 def test_eigenvalue_sensitivity_against_finite_differences():

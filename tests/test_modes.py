@@ -9,11 +9,11 @@ from hypothesis import strategies as st
 
 from flightlib import mode_sensitivity as MS
 from flightlib import modes as M
+from flightlib.aircraft import third_oscillatory_example
 
 # A constructed, conventional set (two well separated complex pairs): the set of
 # flightlib.aircraft.third_oscillatory_example at M_w = -0.05.
-CONV = M.LongitudinalDerivatives(X_u=-0.02, X_w=0.05, Z_u=-0.2, Z_w=-0.5, M_u=0.002,
-                                 M_w=-0.05, M_q=-2.0, U0=100.0)
+CONV = third_oscillatory_example(M_w=-0.05)
 LAT = M.LateralDerivatives(Y_v=-0.1, L_beta=-5.0, L_p=-1.0, L_r=0.3, N_beta=1.0, N_p=-0.05,
                            N_r=-0.2, U0=100.0)
 
