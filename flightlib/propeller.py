@@ -903,8 +903,9 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
     S((f_eff + n) sigma / 2 V_0) station by station, as in `propeller_transfer_lines`; at the
     output frequency f that is S((f + l) sigma / 2 V_0) for every line. The disk integrals
     then depend on the frequency and are recomputed at each f and at each node of the
-    variance's k_x integral, which makes the call some ten times slower than with "none" or
-    "modulus", whose disk integrals are computed once for all frequencies.
+    variance's k_x integral, where "none" and "modulus" compute them once for all frequencies
+    and keep them: for 41 frequencies a call took 1.8 s of CPU per-line, and 0.2-0.6 s for a
+    first call and 0.03 s for a repeated one with the other two.
 
     Parameters
     ----------
@@ -1041,8 +1042,9 @@ def _integrals_at(disk, met):
             parts = np.concatenate([left.real, left.imag]).reshape(-1, left.shape[-1])
             prod = (parts @ J[i, j].T).reshape(2, 6, 3, n_e, -1)           # one real GEMM
             target = np.moveaxis(out[:, :, :, i, j], 0, 2)                  # (6, 3, n, ka) view
-            np.add(base[:, :, i, j, None, :].real, prod[0], out=target.real)
-            target.imag[...] = base[:, :, i, j, None, :].imag + prod[1]
+            drag = base[:, :, i, j, None, :]
+            target.real[...] = drag.real + prod[0]
+            target.imag[...] = drag.imag + prod[1]
     return out
 
 
