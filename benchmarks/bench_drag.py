@@ -108,7 +108,7 @@ def chapters_with_explorers(only=None) -> list[tuple[Path, str]]:
     return found
 
 
-def _explorer_class(name: str):
+def explorer_class(name: str):
     from flightlib.explorers import all_explorers
 
     return next(cls for cls in all_explorers() if cls.__name__ == name)
@@ -134,7 +134,7 @@ def jupyter_lab():
             yield server
 
 
-def _shutdown_kernels(base: str, token: str) -> None:
+def shutdown_kernels(base: str, token: str) -> None:
     with urllib.request.urlopen(f"{base}/api/kernels?token={token}", timeout=10) as r:
         kernels = json.loads(r.read())
     for k in kernels:
@@ -217,7 +217,7 @@ def analyse(probe: dict, kind: str, index: int, kernel: dict | None = None) -> d
     }
 
 
-def _drag(page, box) -> None:
+def drag_slider(page, box) -> None:
     track = box.locator(".noUi-target").first
     handle = box.locator(".noUi-handle").first
     tb, hb = track.bounding_box(), handle.bounding_box()
@@ -247,7 +247,7 @@ print(_json.dumps({k: getattr(_live[-1], k) for k in ("draft_cpu_s", "draft_wall
 """
 
 
-def _kernel_cpu(base: str, token: str, runtime: Path) -> dict:
+def kernel_cpu(base: str, token: str, runtime: Path) -> dict:
     """The chapter's LiveFigure's records of its drafts (CPU and wall-clock seconds of each,
     and the waits between them); ``{}`` if they cannot be read."""
     return kernel_json(base, token, runtime, KERNEL_CPU)
@@ -286,7 +286,7 @@ def kernel_json(base: str, token: str, runtime: Path, code: str) -> dict:
         client.stop_channels()
 
 
-def _run_all(page, attempts: int = 4) -> None:
+def run_all(page, attempts: int = 4) -> None:
     """Run > Run All Cells, until the first code cell starts (a click made while the kernel
     or the notebook is still starting can be lost)."""
     for _ in range(attempts):
@@ -323,7 +323,7 @@ def run_session(chapters=None, log=print) -> list[dict]:
             rel = path.relative_to(ROOT).as_posix()
             page.goto(f"{base}/lab/tree/{rel}?reset&token={token}", wait_until="load")
             page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
-            _run_all(page)
+            run_all(page)
             page.wait_for_function("""() => {
                 const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
                   .map(e => e.textContent);
@@ -336,13 +336,13 @@ def run_session(chapters=None, log=print) -> list[dict]:
             box.evaluate("(el) => el.scrollIntoView({block: 'start'})")
             page.wait_for_timeout(500)
             box.evaluate(PROBE_JS)
-            _drag(page, box)
+            drag_slider(page, box)
             page.wait_for_timeout(int(1e3 * SETTLE_WAIT_S))
             probe = page.evaluate("window.__dragProbe")
-            cls = _explorer_class(cls_name)
+            cls = explorer_class(cls_name)
             control = next(c for c in cls.controls if c.kind != "choice")
             record = analyse(probe, control.kind, cls.controls.index(control),
-                             _kernel_cpu(base, token, runtime))
+                             kernel_cpu(base, token, runtime))
             record.update(chapter=path.stem, explorer=cls_name, control=control.name,
                           run_s=t_run, page_errors=list(errors), probe=probe)
             errors.clear()
@@ -350,7 +350,7 @@ def run_session(chapters=None, log=print) -> list[dict]:
             log(f"{path.stem}: {cls_name}.{control.name}: {record['distinct']} frames, "
                 f"{record['fps']:.1f}/s, lag {record['lag_ms']:.0f} ms "
                 f"(chapter ran in {t_run:.0f} s)")
-            _shutdown_kernels(base, token)
+            shutdown_kernels(base, token)
         browser.close()
     return records
 

@@ -169,14 +169,14 @@ def run_session(names, log=print) -> list[dict]:
         errors: list[str] = []
         page.on("pageerror", lambda exc: errors.append(str(exc)))
         for name in names:
-            cls = bench_drag._explorer_class(name)
+            cls = bench_drag.explorer_class(name)
             control = next(c for c in cls.controls if c.kind != "choice")
             index = cls.controls.index(control)
             for variant in ("image", "ipympl"):
                 rel = _notebook(name, variant).relative_to(ROOT).as_posix()
                 page.goto(f"{base}/lab/tree/{rel}?reset&token={token}", wait_until="load")
                 page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
-                bench_drag._run_all(page)
+                bench_drag.run_all(page)
                 page.wait_for_function("""() => {
                     const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
                       .map(e => e.textContent);
@@ -188,11 +188,11 @@ def run_session(names, log=print) -> list[dict]:
                 box.evaluate("(el) => el.scrollIntoView({block: 'start'})")
                 page.wait_for_timeout(1500)     # ipympl: the page's 'initialized' round trip
                 box.evaluate(bench_drag.PROBE_JS if variant == "image" else CANVAS_PROBE_JS)
-                bench_drag._drag(page, box)
+                bench_drag.drag_slider(page, box)
                 page.wait_for_timeout(int(1e3 * bench_drag.SETTLE_WAIT_S))
                 probe = page.evaluate("window.__dragProbe")
                 if variant == "image":
-                    kernel = bench_drag._kernel_cpu(base, token, runtime)
+                    kernel = bench_drag.kernel_cpu(base, token, runtime)
                 else:
                     got = bench_drag.kernel_json(base, token, runtime, IPYMPL_RECORDS)
                     shown = got.get("shown", [])
@@ -206,7 +206,7 @@ def run_session(names, log=print) -> list[dict]:
                 records.append(record)
                 log(f"{name} [{variant}]: {record['distinct']} frames, {record['fps']:.1f}/s, "
                     f"lag {record['lag_ms']:.0f} ms, kernel CPU {record['cpu_ms']:.1f} ms/frame")
-                bench_drag._shutdown_kernels(base, token)
+                bench_drag.shutdown_kernels(base, token)
         browser.close()
     return records
 
