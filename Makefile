@@ -8,23 +8,19 @@ STAMP := $(VENV)/.installed
 BUILD := build
 CHAPTERS := $(sort $(wildcard chapters/*.md))
 # One BLAS thread per process (kernels, pytest workers). The library's linear algebra is on
-# small matrices, where OpenBLAS's second thread only waits on the first; with the machine
-# busy (make test runs two pytest workers beside a kernel) the waiting made small LAPACK calls
-# 20 times slower (scipy.linalg.expm of 3001 2x2 matrices: 0.05 s with one thread, 0.9-2.2 s
-# with two, at a load average of 4 on two cores). The chapters print the same numbers.
+# small matrices, where OpenBLAS's second thread only waits on the first, and on a busy
+# machine waits for a core as well (benchmarks/bench_blas_threads.py measures it). The
+# chapters print the same numbers either way.
 export OPENBLAS_NUM_THREADS ?= 1
 
 .PHONY: help venv book test preflight unit nbval browser lab lab-drag bench lint canonical clean
 
-help:
-	@echo "make book   execute every chapter and build the HTML book ($(BUILD)/_build/html/index.html)"
-	@echo "make test   lint, unit tests, the book, nbval against the book, the browser test"
-	@echo "make lab    JupyterLab with the chapters opening as notebooks"
-	@echo "make bench  run benchmarks/ and print their figures"
-	@echo "make lint   ruff over flightlib, tests, benchmarks, book and the chapters' code"
-	@echo "make canonical  rewrite the chapters in jupytext's canonical form (what Lab saves)"
+# `make help` prints every target with the text after its `##`
+help: ## list every target
+	@awk -F':.*## ' '/^[a-z][a-z0-9-]*:.*## / {print "make " $$1 "\t" $$2}' $(MAKEFILE_LIST) \
+	    | expand -t 20
 
-venv: $(STAMP)
+venv: $(STAMP) ## create or update .venv from environment.txt
 
 $(STAMP): environment.txt pyproject.toml
 	@test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -38,7 +34,7 @@ MATHJAX := $(BUILD)/mathjax/es5/tex-mml-chtml.js
 $(MATHJAX): $(STAMP)
 	$(BIN)/python -m book.tooling mathjax $(BUILD)/mathjax/es5
 
-book: $(STAMP) $(MATHJAX)
+book: $(STAMP) $(MATHJAX) ## execute every chapter, build the HTML book (build/_build/html)
 	@start=$$(date +%s); \
 	$(BIN)/python -m book.tooling cache-guard $(BUILD)/.jupyter_cache $(BUILD)/_build && \
 	$(BIN)/jupyter-book build . --config book/_config.yml --toc _toc.yml \
@@ -57,62 +53,60 @@ book: $(STAMP) $(MATHJAX)
 # Stages run side by side in pairs: the book build (one kernel at a time, then Sphinx) beside the
 # unit tests and then lint, and nbval (one kernel) beside the browser stage (Chromium); each
 # pair's output is printed whole when it ends (-O). The unit tests run in one pytest process
-# here: two xdist workers beside the book made three busy processes on two cores, and cost
-# each worker its own collection; make test took 188 s and 358 CPU-s that way, 174 s and
-# 321 CPU-s with one process (`make unit` alone still uses two workers). No pair runs two
-# Jupyter kernels at once: unit and browser start none, and with two kernels at once a kernel
-# was seen to go idle with its client still waiting for a reply (a hang until the cell timeout).
-test: preflight $(STAMP)
+# here, so that a pair keeps two busy processes on two cores (`make unit` alone uses two
+# xdist workers; `make bench` times both). No pair runs two Jupyter kernels at once: unit and
+# browser start none, and two kernels at once were seen to hang.
+test: preflight $(STAMP) ## lint, unit tests, the book, nbval against the book, browser tests
 	$(MAKE) --no-print-directory -j2 -O book unit lint UNIT_WORKERS=-n0
 	$(MAKE) --no-print-directory -j2 -O nbval browser
 
 # stdlib only, so it runs with the system python before the venv is made
-preflight:
+preflight: ## is what make test needs besides the venv (Chromium) installed?
 	@$(PYTHON) -m book.tooling preflight
 
 # No test here starts a kernel, so two pytest-xdist workers may share them out (a module stays
 # on one worker, so module fixtures such as the Jupyter server and the wheel are made once);
 # make test runs them in one process beside the book build (UNIT_WORKERS=-n0, above).
 UNIT_WORKERS ?= -n 2 --dist loadfile
-unit: $(STAMP)
+unit: $(STAMP) ## the tests that need no built book
 	MPLBACKEND=Agg $(BIN)/python -m pytest tests -m "not browser and not book and not pdf and not lab" $(UNIT_WORKERS)
 
 # only the test modules that have such tests are collected (collecting all takes seconds)
 BOOK_TESTS = $(shell grep -l -E "mark\.(book|browser)\b" tests/test_*.py)
-browser: $(STAMP)
+browser: $(STAMP) ## tests of the built book: executed notebooks, pages in Chromium
 	$(BIN)/python -m pytest $(BOOK_TESTS) -m "book or browser" -p no:cacheprovider
 
 # After `make book`: the book's executed notebooks are copied to $(BUILD)/nbval, executed again by nbval
 # and every output compared (sanitized by book/nbval-sanitize.cfg; see book/tooling.py).
-nbval: $(STAMP)
+nbval: $(STAMP) ## execute every chapter again, compare its outputs with the book
 	$(BIN)/python -m book.tooling compare $(CHAPTERS)
 
 # The explorers dragged in a real JupyterLab (tests/test_lab_drag.py, through
 # benchmarks/bench_drag.py): every explorer shows frames during a drag and settles on the released
 # value. It runs each chapter a third time (in Lab's kernels), so it is a stage of its own,
 # run by CI after make test; `make bench` prints its speed figures.
-lab-drag: $(STAMP)
+lab-drag: $(STAMP) ## drag every explorer in a real JupyterLab
 	$(BIN)/python -m pytest tests/test_lab_drag.py -m lab -p no:cacheprovider
 
 # binder/postBuild, as repo2docker runs it: Lab opens the chapters as notebooks, and the venv's
 # python3 kernel spec carries OPENBLAS_NUM_THREADS=1 (a kernel Lab starts gets it from there)
-lab: $(STAMP)
+lab: $(STAMP) ## JupyterLab with the chapters opening as notebooks
 	$(BIN)/python binder/postBuild
 	$(BIN)/jupyter lab --notebook-dir=.
 
-bench: $(STAMP)
+bench: $(STAMP) ## run benchmarks/ and print their figures
 	MPLBACKEND=Agg $(BIN)/python benchmarks/run.py
 
 # ruff over the Python and over each chapter's code cells (jupytext copies in $(BUILD)/lint)
-lint: $(STAMP)
+lint: $(STAMP) ## ruff over the Python and the chapters' code cells
 	$(BIN)/ruff check flightlib tests benchmarks book classroom
 	$(BIN)/python -m book.tooling lint $(CHAPTERS)
 
-canonical: $(STAMP)
+canonical: $(STAMP) ## rewrite the chapters in jupytext's canonical form
 	$(BIN)/python -m book.tooling canonical $(CHAPTERS)
 
-clean:
-	rm -rf $(BUILD) .jupyter_cache
+clean: ## remove build/ (the book, caches, ledger, handouts)
+	rm -rf $(BUILD)
 
 # ---- Teaching with it (README): the student edition and a classroom on a real JupyterHub ----
 STUDENT := $(BUILD)/student
@@ -125,24 +119,24 @@ CLASSROOM_CHAPTER ?= 01-transforms
 .PHONY: student student-check classroom
 
 # Every chapter as a notebook without its solutions, in $(STUDENT)/NN-name.ipynb.
-student: $(STAMP)
+student: $(STAMP) ## the student handouts, build/student/NN-name.ipynb
 	@rm -rf $(STUDENT)
 	$(BIN)/python -m classroom.student $(STUDENT) $(CHAPTERS)
 
 # The handouts executed top to bottom (each in a fresh kernel), then checked by the test.
-student-check: student
+student-check: student ## execute every handout and test it
 	@rm -rf $(BUILD)/student-executed
-	FLIGHTLIB_LEDGER_DIR=$(CURDIR)/$(BUILD)/student-executed/ledger \
-	    $(BIN)/python -m classroom.student --execute $(BUILD)/student-executed $(STUDENT)/*.ipynb
+	$(BIN)/python -m classroom.student --execute $(BUILD)/student-executed $(STUDENT)/*.ipynb
 	FLIGHTLIB_STUDENT_EXECUTED=$(CURDIR)/$(BUILD)/student-executed MPLBACKEND=Agg \
 	    $(BIN)/python -m pytest tests/test_student.py -p no:cacheprovider -q
 
-# The hub's environment: the pinned environment plus JupyterHub (classroom/requirements.txt),
-# with postBuild's Lab and kernel settings, as a hub built from binder/ would have them.
-$(CLASSROOM_VENV)/.installed: environment.txt pyproject.toml classroom/requirements.txt binder/postBuild
+# The hub's environment: the reader's image plus JupyterHub (classroom/requirements.txt, the
+# lock of classroom/requirements.in), with postBuild's Lab and kernel settings, as a hub built
+# from binder/ would have them.
+$(CLASSROOM_VENV)/.installed: pyproject.toml classroom/requirements.txt binder/postBuild
 	@test -x $(CLASSROOM_VENV)/bin/python || $(PYTHON) -m venv $(CLASSROOM_VENV)
 	$(CLASSROOM_VENV)/bin/python -m pip install --quiet --upgrade pip
-	$(CLASSROOM_VENV)/bin/python -m pip install --quiet -r environment.txt -r classroom/requirements.txt
+	$(CLASSROOM_VENV)/bin/python -m pip install --quiet -r classroom/requirements.txt
 	$(CLASSROOM_VENV)/bin/python binder/postBuild
 	@touch $@
 
@@ -156,7 +150,7 @@ $(CHP): classroom/package.json classroom/package-lock.json
 # A benchmark, not a test: a JupyterHub on loopback and STUDENTS students at once, each pulling
 # the chapters with nbgitpuller and running CLASSROOM_CHAPTER in a kernel of their own.
 # The last run's hub log, homes and database stay in $(CLASSROOM)/run for a look afterwards.
-classroom: $(CLASSROOM_VENV)/.installed $(CHP)
+classroom: $(CLASSROOM_VENV)/.installed $(CHP) ## benchmark: STUDENTS on a real JupyterHub
 	@rm -rf $(CLASSROOM)/run
 	$(CLASSROOM_VENV)/bin/python benchmarks/classroom.py --students $(STUDENTS) \
 	    --chapter $(CLASSROOM_CHAPTER) --proxy $(CHP) --workdir $(CLASSROOM)/run
@@ -166,16 +160,39 @@ classroom: $(CLASSROOM_VENV)/.installed $(CHP)
 # nothing is executed twice), printed by chromium to $(PDF) (book/pdf.py), then checked
 # with poppler's pdftotext/pdfimages (tests/test_pdf.py). `make a11y`: axe-core over every page
 # of the built HTML book, figures' text alternatives, MathJax's assistive MathML
-# (tests/test_accessibility.py; run `make book` first). `make wheels-check`: every pin of
-# environment.txt has a binary wheel for CPython 3.11, 3.12 and 3.13 (asks PyPI; slow).
+# (tests/test_accessibility.py; run `make book` first). `make wheels-check`: every pin of both
+# locks has a binary wheel for CPython 3.11, 3.12 and 3.13 (asks PyPI; slow).
 SINGLEHTML := $(BUILD)/_build/singlehtml
 PDF := $(BUILD)/book.pdf
 # 3.11.7: several pins need Python >= 3.11.5, and pip reads a bare "3.11" as 3.11.0
 WHEEL_PYTHONS := 3.11.7 3.12 3.13
 
-.PHONY: pdf a11y wheels-check
+.PHONY: pdf a11y wheels-check lock
 
-pdf: $(STAMP) $(MATHJAX)
+# The two locks, each resolved by uv from the declared dependencies (pyproject.toml,
+# requirements/*.in) for every CPython from $(LOCK_PYTHON) on (--universal: one set of pins,
+# with markers where a platform or a Python needs another), and each checked for binary
+# wheels on $(WHEEL_PYTHONS) by `make wheels-check`:
+#   environment.txt          building and testing (make, CI): requirements/dev.in
+#   requirements/reader.txt  a reader's or a student's image (binder/): requirements/reader.in,
+#                            held to the pins of environment.txt
+#   classroom/requirements.txt  the classroom hub: the reader's image plus JupyterHub
+# Pins already in a lock are kept unless its inputs need others; `make lock UPGRADE=--upgrade`
+# moves every pin to the newest release.
+LOCK_PYTHON := 3.11
+UPGRADE ?=
+LOCK := $(BIN)/uv pip compile --universal --python-version $(LOCK_PYTHON) $(UPGRADE) --quiet \
+	--custom-compile-command "make lock (uv pip compile --universal: CPython $(LOCK_PYTHON) and later)"
+lock: $(STAMP) ## regenerate environment.txt and requirements/reader.txt from their inputs
+	$(LOCK) requirements/dev.in -o environment.txt
+	@mkdir -p $(BUILD)/lock && grep -v '^-e ' environment.txt > $(BUILD)/lock/dev-pins.txt
+	$(LOCK) --no-annotate requirements/reader.in -c $(BUILD)/lock/dev-pins.txt \
+	    -o requirements/reader.txt
+	@grep -v '^-e ' requirements/reader.txt > $(BUILD)/lock/reader-pins.txt
+	$(LOCK) --no-annotate classroom/requirements.in -c $(BUILD)/lock/reader-pins.txt \
+	    -o classroom/requirements.txt
+
+pdf: $(STAMP) $(MATHJAX) ## the book as one PDF, build/book.pdf, and its test
 	$(BIN)/python -m book.tooling cache-guard $(BUILD)/.jupyter_cache $(BUILD)/_build
 	$(BIN)/jupyter-book build . --config book/_config.yml --toc _toc.yml \
 	    --path-output $(BUILD) --builder singlehtml -W -n --keep-going
@@ -183,15 +200,18 @@ pdf: $(STAMP) $(MATHJAX)
 	$(BIN)/python -m pytest tests/test_pdf.py -m pdf -p no:cacheprovider
 	@echo "PDF: $(CURDIR)/$(PDF), $$(pdfinfo $(PDF) | awk '/^Pages:/ {print $$2}') pages"
 
-a11y: $(STAMP)
+a11y: $(STAMP) ## axe-core over every page of the built book
 	$(BIN)/python -m pytest tests/test_accessibility.py -m browser -p no:cacheprovider
 
-wheels-check: $(STAMP)
-	@mkdir -p $(BUILD) && grep -v '^-e ' environment.txt > $(BUILD)/requirements-wheels.txt
-	@for version in $(WHEEL_PYTHONS); do \
+wheels-check: $(STAMP) ## every pin resolves to a binary wheel on 3.11-3.13
+	@mkdir -p $(BUILD)
+	@for lock in environment.txt requirements/reader.txt; do \
+	  grep -v '^-e ' $$lock > $(BUILD)/requirements-wheels.txt; \
+	  for version in $(WHEEL_PYTHONS); do \
 	    rm -rf $(BUILD)/wheels-check; \
 	    $(BIN)/python -m pip install --quiet --dry-run --only-binary=:all: \
 	        --python-version $$version --implementation cp --ignore-installed \
 	        --target $(BUILD)/wheels-check -r $(BUILD)/requirements-wheels.txt || exit $$?; \
-	    echo "CPython $$version: every pin of environment.txt resolves to a binary wheel"; \
+	    echo "CPython $$version: every pin of $$lock resolves to a binary wheel"; \
+	  done; \
 	done

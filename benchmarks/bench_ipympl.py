@@ -18,7 +18,7 @@ widget, a ``drawImage`` onto the canvas for ipympl. For ipympl the kernel writes
 number into a 6x6-pixel patch in the figure's corner (red + 256 green, blue 77), which the
 page reads back from the canvas after each paint, and the frame's values are looked up in the
 kernel afterwards. Frames per second, the median lag from the input to the picture that shows
-it, and the kernel's CPU time per frame are printed for each (`bench_drag.analyse`).
+it, and the kernel's CPU time per frame are printed for each (`lab_drag.analyse`).
 
 ipympl is not among the book's requirements: run ``pip install ipympl`` in the venv first
 (the figures in README.md were taken with ipympl 0.10.0). Without it this prints why and
@@ -40,6 +40,9 @@ sys.path.insert(0, str(ROOT))
 sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import bench_drag  # noqa: E402
+
+from book import lab_drag  # noqa: E402
+from book.browser import launch  # noqa: E402
 
 DEFAULT = ("PoleZeroExplorer", "ModesExplorer", "WindModelExplorer")
 SCRATCH = ROOT / "build" / "bench-ipympl"
@@ -161,22 +164,20 @@ def run_session(names, log=print) -> list[dict]:
     from playwright.sync_api import sync_playwright
 
     records = []
-    with bench_drag.jupyter_lab() as (base, token, runtime), sync_playwright() as p:
-        browser = p.chromium.launch(executable_path=bench_drag.CHROMIUM, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-            "--disable-component-update", "--no-first-run", "--disable-sync"])
+    with lab_drag.jupyter_lab() as (base, token, runtime), sync_playwright() as p:
+        browser = launch(p)
         page = browser.new_page(viewport={"width": 1280, "height": 1000})
         errors: list[str] = []
         page.on("pageerror", lambda exc: errors.append(str(exc)))
         for name in names:
-            cls = bench_drag.explorer_class(name)
+            cls = lab_drag.explorer_class(name)
             control = next(c for c in cls.controls if c.kind != "choice")
             index = cls.controls.index(control)
             for variant in ("image", "ipympl"):
                 rel = _notebook(name, variant).relative_to(ROOT).as_posix()
                 page.goto(f"{base}/lab/tree/{rel}?reset&token={token}", wait_until="load")
                 page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
-                bench_drag.run_all(page)
+                lab_drag.run_all(page)
                 page.wait_for_function("""() => {
                     const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
                       .map(e => e.textContent);
@@ -187,26 +188,26 @@ def run_session(names, log=print) -> list[dict]:
                 box = page.locator(".bench-box").first
                 box.evaluate("(el) => el.scrollIntoView({block: 'start'})")
                 page.wait_for_timeout(1500)     # ipympl: the page's 'initialized' round trip
-                box.evaluate(bench_drag.PROBE_JS if variant == "image" else CANVAS_PROBE_JS)
-                bench_drag.drag_slider(page, box)
-                page.wait_for_timeout(int(1e3 * bench_drag.SETTLE_WAIT_S))
+                box.evaluate(lab_drag.PROBE_JS if variant == "image" else CANVAS_PROBE_JS)
+                lab_drag.drag_slider(page, box)
+                page.wait_for_timeout(int(1e3 * lab_drag.SETTLE_WAIT_S))
                 probe = page.evaluate("window.__dragProbe")
                 if variant == "image":
-                    kernel = bench_drag.kernel_cpu(base, token, runtime)
+                    kernel = lab_drag.kernel_cpu(base, token, runtime)
                 else:
-                    got = bench_drag.kernel_json(base, token, runtime, IPYMPL_RECORDS)
+                    got = lab_drag.kernel_json(base, token, runtime, IPYMPL_RECORDS)
                     shown = got.get("shown", [])
                     probe["frames"] = [(t, _caption(cls, shown[n])) for t, n in probe["frames"]
                                        if n < len(shown)]
                     kernel = {"draft_cpu_s": got.get("cpu_s", [])}
-                record = bench_drag.analyse(probe, control.kind, index, kernel)
+                record = lab_drag.analyse(probe, control.kind, index, kernel)
                 record.update(explorer=name, variant=variant, control=control.name,
                               page_errors=list(errors))
                 errors.clear()
                 records.append(record)
                 log(f"{name} [{variant}]: {record['distinct']} frames, {record['fps']:.1f}/s, "
                     f"lag {record['lag_ms']:.0f} ms, kernel CPU {record['cpu_ms']:.1f} ms/frame")
-                bench_drag.shutdown_kernels(base, token)
+                lab_drag.shutdown_kernels(base, token)
         browser.close()
     return records
 

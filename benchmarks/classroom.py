@@ -1,6 +1,7 @@
 """A class of simulated students on a real JupyterHub on loopback (``make classroom``).
 
-Starts JupyterHub (PyPI, pinned in classroom/requirements.txt) with configurable-http-proxy (npm,
+Starts JupyterHub in the reader's image (classroom/requirements.txt: requirements/reader.txt,
+what binder/ installs, plus JupyterHub) with configurable-http-proxy (npm,
 pinned in classroom/package-lock.json), the DummyAuthenticator and SimpleLocalProcessSpawner
 (every student's server is a local process in its own home folder; no system users needed, so
 it runs as root, which is why the servers get ``--allow-root``). An admin service token creates
@@ -22,17 +23,13 @@ marks); then the capacity line from the mean RSS after the run, with 1 GB = 2**3
 hub and proxy counted once, and the same from the peak, which is what a class running the
 same cells at the same moment needs.
 
-The "one kernel idle while its client waits" hang, as it showed here: with 16 students at once
-the machine ran out of memory (chapter 1's Fourier quadrature then built a 241 x 100001 complex
-matrix, 1.6 GB per kernel), the system's out-of-memory killer took one kernel process, the
-server's restarter started a fresh one, and that kernel sat idle while its client waited for the
-reply to a request the dead kernel had taken with it. flightlib now integrates in blocks (0.43 GB
-peak), and a student's client here fails at once when the server reports its kernel
-"restarting" or "dead". Kernels also talk to their servers over IPC (Unix sockets,
-``--transport ipc``, the default): over TCP each server picks its kernel's five ports by binding
-port 0 and releasing it, and nothing stops two servers starting kernels at the same moment from
-picking the same number (not seen in a run of 8 with ``--transport tcp``, which is kept for
-comparison).
+Two rules keep a class from hanging. A student's client fails at once when the server reports
+its kernel "restarting" or "dead" (a kernel killed for memory is restarted by its server, and
+the fresh kernel never answers the request the dead one took with it). And kernels talk to
+their servers over IPC (Unix sockets, ``--transport ipc``, the default): over TCP each server
+picks its kernel's five ports by binding port 0 and releasing it, and nothing stops two servers
+starting kernels at the same moment from picking the same number (``--transport tcp`` is kept
+for comparison).
 
 Everything started here carries ``FLIGHTLIB_CLASSROOM=<run id>`` in its environment; on the way
 out (normal end, an error, Ctrl-C or SIGTERM) the servers are stopped through the hub, the hub is
@@ -422,8 +419,12 @@ class Classroom:
             rss, pss, peak = mean("rss"), mean("pss"), mean("peak")
             print(f"per student (server + kernel, after the chapter ran): mean RSS {rss / mb:.0f}"
                   f" MB (PSS {pss / mb:.0f} MB); peak RSS during the chapter {peak / mb:.0f} MB")
-            print(f"one GB serves {int(GIB // rss)} students; a class of 60 needs "
+            print(f"by RSS (each student's pages counted whole): one GB serves "
+                  f"{int(GIB // rss)} students; a class of 60 needs "
                   f"{(60 * rss + hub_rss) / GIB:.1f} GB")
+            print(f"by PSS (the libraries' pages shared among the students on one host): one GB "
+                  f"serves {int(GIB // pss)} students; a class of 60 needs "
+                  f"{(60 * pss + hub_rss) / GIB:.1f} GB")
             # a class runs the same cells at about the same time: size for the peak
             print(f"(at the chapter's peak, all students at once: one GB serves "
                   f"{int(GIB // peak)} students; a class of 60 needs "

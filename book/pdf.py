@@ -15,12 +15,11 @@ from __future__ import annotations
 
 import functools
 import http.server
-import shutil
 import sys
 import threading
 from pathlib import Path
 
-CHROMIUM = shutil.which("chromium") or "/usr/bin/chromium"
+from book.browser import launch
 
 #: runs in the page: one class per document, and the contents list
 PREPARE = r"""() => {
@@ -120,9 +119,7 @@ def print_pdf(folder: Path, out: Path) -> tuple[int, int]:
     url = f"http://127.0.0.1:{server.server_address[1]}/{name}"
     try:
         with sync_playwright() as p:
-            browser = p.chromium.launch(executable_path=CHROMIUM, args=[
-                "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-                "--disable-component-update", "--no-first-run", "--disable-sync"])
+            browser = launch(p)
             page = browser.new_page(viewport={"width": 1100, "height": 1400})
             page.set_default_timeout(600_000)
             page.goto(url, wait_until="load")

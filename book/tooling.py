@@ -31,7 +31,8 @@ canonical [--check] CHAPTER.md ...
 cache-guard CACHEDIR [DIR ...]
     Empty the book's execution cache (and the other DIRs, e.g. Sphinx's doctrees) when flightlib
     or environment.txt changed since it was filled: jupyter-cache keys on a notebook's own text
-    and Sphinx on its file time, so both would keep outputs computed by an older library.
+    and Sphinx on its file time, so both would keep outputs computed by an older library. Also
+    when the reproduction ledger beside it lacks a chapter, which only an execution records.
 mathjax OUTDIR
     Copy the parts of MathJax 3 (es5, CHTML output) that the book needs into OUTDIR.
 preflight
@@ -86,16 +87,14 @@ def toc_files(toc: dict) -> list[str]:
     return files
 
 
-def _env_for_kernels(ledger: Path | None = None) -> dict:
+def _env_for_kernels() -> dict:
     """The environment of a kernel that must behave like the book build's.
 
     ``MPLBACKEND`` is dropped (with Agg a figure is not displayed, so its outputs would differ
-    from the book's); ``FLIGHTLIB_LEDGER_DIR`` keeps a second run off the book's ledger.
+    from the book's), and so is ``FLIGHTLIB_LEDGER_DIR``: only the book build records checks.
     """
-    env = {k: v for k, v in os.environ.items() if k != "MPLBACKEND"}
-    if ledger is not None:
-        env["FLIGHTLIB_LEDGER_DIR"] = str(ledger)
-    return env
+    return {k: v for k, v in os.environ.items()
+            if k not in ("MPLBACKEND", "FLIGHTLIB_LEDGER_DIR")}
 
 
 def convert(outdir: Path, chapter_paths: list[Path]) -> list[Path]:
@@ -120,7 +119,7 @@ def run(chapter_paths: list[Path]) -> int:
         paths = convert(Path(tmp), chapter_paths)
         cmd = [sys.executable, "-m", "pytest", "--nbval-lax", *NBVAL_OPTIONS, "--rootdir", tmp,
                *map(str, paths)]
-        return subprocess.call(cmd, cwd=tmp, env=_env_for_kernels(Path(tmp) / "ledger"))
+        return subprocess.call(cmd, cwd=tmp, env=_env_for_kernels())
 
 
 def prepare_reference(chapter_paths: list[Path], executed: Path = EXECUTED,
@@ -173,7 +172,7 @@ def compare(chapter_paths: list[Path]) -> int:
     paths = prepare_reference(chapter_paths)
     cmd = [sys.executable, "-m", "pytest", "--nbval", f"--nbval-sanitize-with={SANITIZE}",
            *NBVAL_OPTIONS, "--rootdir", str(NBVAL_DIR), *(p.name for p in paths)]
-    return subprocess.call(cmd, cwd=NBVAL_DIR, env=_env_for_kernels(NBVAL_DIR / "ledger"))
+    return subprocess.call(cmd, cwd=NBVAL_DIR, env=_env_for_kernels())
 
 
 def execute(chapter: Path, out: Path | None = None):
@@ -195,7 +194,7 @@ def execute(chapter: Path, out: Path | None = None):
             nbclient.NotebookClient(nb, km=km, timeout=600, kernel_name="python3",
                                     resources={"metadata": {"path": str(chapter.parent)}}
                                     ).execute()
-        finally:  # a kernel manager passed in is the caller's to shut down
+        finally:  # the kernel this function started, whatever happened
             if km.has_kernel:
                 km.shutdown_kernel(now=True)
     if out is not None:
@@ -311,12 +310,14 @@ def local_jupyter(app: str = "jupyter_server", *, env: dict | None = None,
 
 
 def library_fingerprint() -> str:
-    """SHA-256 over flightlib's sources, the book extension and environment.txt."""
+    """SHA-256 over flightlib's sources, the book extension (its code and its static files)
+    and environment.txt."""
     import hashlib
 
     digest = hashlib.sha256()
     files = [*sorted((ROOT / "flightlib").rglob("*.py")),
-             *sorted((ROOT / "book" / "_ext").rglob("*.py"))]
+             *sorted(p for p in (ROOT / "book" / "_ext").rglob("*")
+                     if p.is_file() and "__pycache__" not in p.parts)]
     for path in [*files, ROOT / "environment.txt"]:
         digest.update(str(path.relative_to(ROOT)).encode())
         digest.update(path.read_bytes())
@@ -324,12 +325,16 @@ def library_fingerprint() -> str:
 
 
 def cache_guard(cache: Path, *also: Path) -> str:
-    """Remove ``cache`` (and ``also``) if filled by another version of the library."""
+    """Remove ``cache`` (and ``also``) if filled by another version of the library, or if the
+    reproduction ledger (``ledger/`` beside it) lacks a chapter: a chapter served from the
+    cache is not executed, so it would record no checks."""
     stamp = cache.parent / f"{cache.name}.fingerprint"
     now = library_fingerprint()
-    if stamp.exists() and stamp.read_text() == now:
+    ledger = cache.parent / "ledger"
+    whole = all((ledger / f"{c.stem}.json").is_file() for c in chapters())
+    if stamp.exists() and stamp.read_text() == now and whole:
         return "execution cache is current"
-    for folder in (cache, *also):
+    for folder in (cache, *also, ledger):
         shutil.rmtree(folder, ignore_errors=True)
     cache.parent.mkdir(parents=True, exist_ok=True)
     stamp.write_text(now)
@@ -337,11 +342,10 @@ def cache_guard(cache: Path, *also: Path) -> str:
 
 
 def chromium() -> str | None:
-    """The Chromium executable the browser test drives, or None when it is not installed."""
-    found = shutil.which("chromium") or shutil.which("chromium-browser")
-    if found:
-        return found
-    return "/usr/bin/chromium" if Path("/usr/bin/chromium").exists() else None
+    """The Chromium executable the browser steps drive (:func:`book.browser.chromium`)."""
+    from book.browser import chromium as find
+
+    return find()
 
 
 def preflight() -> int:
@@ -355,52 +359,76 @@ def preflight() -> int:
     return 0
 
 
+def _parser():
+    import argparse
+
+    parser = argparse.ArgumentParser(prog="python -m book.tooling",
+                                     description="The book's build tooling (see the module "
+                                                 "docstring for each command).")
+    sub = parser.add_subparsers(dest="command", required=True)
+    convert_p = sub.add_parser("convert", help="MyST chapters to OUTDIR/<stem>.ipynb")
+    convert_p.add_argument("outdir", type=Path)
+    convert_p.add_argument("chapters", nargs="+", type=Path)
+    for name, help_text in (("run", "execute chapters under nbval, outputs not compared"),
+                            ("compare", "execute the book's notebooks again, compare outputs"),
+                            ("lint", "ruff over the chapters' code cells")):
+        p = sub.add_parser(name, help=help_text)
+        p.add_argument("chapters", nargs="+" if name == "run" else "*", type=Path)
+    canonical_p = sub.add_parser("canonical", help="rewrite chapters in jupytext's canonical form")
+    canonical_p.add_argument("--check", action="store_true", help="only list those that differ")
+    canonical_p.add_argument("chapters", nargs="*", type=Path)
+    guard = sub.add_parser("cache-guard", help="empty the execution cache when it is stale")
+    guard.add_argument("cache", type=Path)
+    guard.add_argument("also", nargs="*", type=Path)
+    mathjax_p = sub.add_parser("mathjax", help="copy MathJax's CHTML parts into OUTDIR")
+    mathjax_p.add_argument("outdir", type=Path)
+    execute_p = sub.add_parser("execute", help="execute a chapter into OUT.ipynb")
+    execute_p.add_argument("chapter", type=Path)
+    execute_p.add_argument("out", type=Path)
+    all_p = sub.add_parser("execute-all", help="execute chapters into OUTDIR/<stem>.ipynb")
+    all_p.add_argument("outdir", type=Path)
+    all_p.add_argument("chapters", nargs="+", type=Path)
+    sub.add_parser("preflight", help="is what make test needs besides the venv installed?")
+    return parser
+
+
 def main(argv: list[str]) -> int:
-    if not argv:
-        print(__doc__)
-        return 2
-    command, args = argv[0], argv[1:]
-    paths = [Path(a).resolve() for a in args]
-    if command == "convert" and len(args) >= 2:
-        for path in convert(Path(args[0]), paths[1:]):
+    args = _parser().parse_args(argv)
+    chosen = [p.resolve() for p in getattr(args, "chapters", [])] or chapters()
+    if args.command == "convert":
+        for path in convert(args.outdir.resolve(), chosen):
             print(f"converted {path}")
         return 0
-    if command == "run" and args:
-        return run(paths)
-    if command == "compare":
-        return compare(paths or chapters())
-    if command == "lint":
-        return lint(paths or chapters())
-    if command == "canonical":
-        check_only = "--check" in args
-        todo = [p for a, p in zip(args, paths, strict=True) if a != "--check"] or chapters()
-        differing = canonical(todo, check_only=check_only)
+    if args.command == "run":
+        return run(chosen)
+    if args.command == "compare":
+        return compare(chosen)
+    if args.command == "lint":
+        return lint(chosen)
+    if args.command == "canonical":
+        differing = canonical(chosen, check_only=args.check)
         for path in differing:
             shown = path.relative_to(ROOT) if path.is_relative_to(ROOT) else path
-            print(f"{'not in canonical form' if check_only else 'rewrote'}: {shown}")
-        return 1 if check_only and differing else 0
-    if command == "cache-guard" and args:
-        print(cache_guard(*map(Path, args)))
+            print(f"{'not in canonical form' if args.check else 'rewrote'}: {shown}")
+        return 1 if args.check and differing else 0
+    if args.command == "cache-guard":
+        print(cache_guard(args.cache, *args.also))
         return 0
-    if command == "mathjax" and len(args) == 1:
-        print(f"wrote {copy_mathjax(Path(args[0]))}")
+    if args.command == "mathjax":
+        print(f"wrote {copy_mathjax(args.outdir)}")
         return 0
-    if command == "execute-all" and len(args) >= 2:
+    if args.command == "execute-all":
         # one process per chapter, so that no kernel client outlives its chapter
-        for chapter in paths[1:]:
-            target = paths[0] / f"{chapter.stem}.ipynb"
+        for chapter in chosen:
+            target = args.outdir.resolve() / f"{chapter.stem}.ipynb"
             subprocess.run([sys.executable, "-m", "book.tooling", "execute", str(chapter),
                             str(target)], check=True, timeout=1200, cwd=ROOT)
         return 0
-    if command == "execute" and len(args) == 2:
-        execute(paths[0], Path(args[1]))
-        print(f"wrote {args[1]}")
+    if args.command == "execute":
+        execute(args.chapter.resolve(), args.out)
+        print(f"wrote {args.out}")
         return 0
-        return 0
-    if command == "preflight" and not args:
-        return preflight()
-    print(__doc__)
-    return 2
+    return preflight()
 
 
 if __name__ == "__main__":

@@ -81,7 +81,6 @@ from __future__ import annotations
 import dataclasses
 import math
 
-import control
 import numpy as np
 import scipy.linalg
 import scipy.signal
@@ -364,6 +363,8 @@ def dryden_filter(sigma, L, V, *, component="w", form="MIL-HDBK-1797", noise="MI
     >>> round(filter_variance(H), 9)
     4.0
     """
+    import control  # python-control imports pyplot: only where a filter is made
+
     gain, ell, T, V, component = _filter_args(sigma, L, V, component, form, noise)
     if component == "u":
         k = gain * math.sqrt(2.0 * ell / (math.pi * V))
@@ -426,6 +427,8 @@ def von_karman_filter(sigma, L, V, *, component="w", form="MIL-HDBK-1797", noise
     >>> 0.9 < filter_variance(H) < 1.1
     True
     """
+    import control  # python-control imports pyplot: only where a filter is made
+
     gain, ell, T, V, component = _filter_args(sigma, L, V, component, form, noise)
     if component == "u":
         k = gain * math.sqrt(2.0 * ell / (math.pi * V))
@@ -442,6 +445,8 @@ def von_karman_filter(sigma, L, V, *, component="w", form="MIL-HDBK-1797", noise
 
 
 def _state_space(system, name: str):
+    import control
+
     if isinstance(system, control.TransferFunction):
         if system.ninputs != 1 or system.noutputs != 1:
             raise ValueError(f"{name} must be single-input single-output")

@@ -1,11 +1,6 @@
-"""Shared test settings, paths and the table of contents (read once, here).
+"""Shared fixtures and settings of the tests (the constants they share are in ``tests.helpers``).
 
-Tests take ``ROOT``, ``CHAPTERS``, ``TOC`` and ``TOC_FILES`` from this module
-(``from tests.conftest import CHAPTERS``): module constants rather than fixtures, because
-``pytest.mark.parametrize`` needs them when the tests are collected. The paths and the reading of
-``_toc.yml`` are the book tooling's own (``book.tooling``), so tests and Makefile agree.
-
-The built book's fixtures for the browser tests live here too: ``site`` serves
+The built book's fixtures for the browser tests live here: ``site`` serves
 ``build/_build/html`` on loopback, ``browser`` is one headless Chromium for the session, and
 ``book_page(doc)`` opens a page of the book once per session and hands the same loaded page to
 every test that reads it (axe, the MathML count, typesetting and images, the launch links), so a
@@ -17,39 +12,13 @@ deterministic; its example database is kept out of the repository.
 
 import functools
 import http.server
-import importlib.util
-import os
-import sys
 import threading
-from pathlib import Path
 
-import numpy as np
 import pytest
 from hypothesis import HealthCheck, settings
 
-from book import tooling
-
-ROOT = tooling.ROOT
-CHAPTERS = tooling.chapters()
-TOC = tooling.read_toc()
-#: Every document of the table of contents (root first), e.g. ``"chapters/01-transforms"``.
-TOC_FILES = tooling.toc_files(TOC)
-BUILD = tooling.BUILD
-#: The built HTML book the browser tests read (``make book`` writes it).
-HTML = Path(os.environ.get("FLIGHTLIB_BOOK_HTML", BUILD / "_build" / "html"))
-#: The pages of the table of contents (root and chapters; sections are parts of their pages).
-PAGES = [TOC["root"], *(entry["file"] for part in TOC.get("parts", [])
-                        for entry in part.get("chapters", []))]
-#: Where the browser tests look for Chromium (playwright drives the system's, never a download).
-CHROMIUM = tooling.chromium() or "/usr/bin/chromium"
-#: How long a page may take to load and typeset: a long chapter on a loaded two-core machine
-#: took over 30 s.
-PAGE_TIMEOUT_MS = 180_000
-
-#: Chapter 6's altitude grid [km] (0.1 km) and its interior, where the report's statistics hold
-#: ("end points poorly matched"); with `wind_truth`, shared by the wind-model tests.
-WIND_H = np.linspace(0.0, 20.0, 201)
-WIND_INTERIOR = (WIND_H >= 2.0) & (WIND_H <= 18.0)
+from book.browser import launch
+from tests.helpers import HTML, PAGE_TIMEOUT_MS, WIND_H
 
 
 @pytest.fixture(scope="session")
@@ -59,17 +28,6 @@ def wind_truth():
 
     f = wm.truth_filter()
     return f, wm.filter_covariance(f, WIND_H), wm.filter_variance(f, WIND_H)
-
-
-def load_benchmark(name: str):
-    """The script ``benchmarks/<name>.py`` as a module (benchmarks/ is a folder of scripts,
-    not a package). It is registered in ``sys.modules`` while it loads, as dataclasses need."""
-    spec = importlib.util.spec_from_file_location(f"benchmarks_{name}",
-                                                  ROOT / "benchmarks" / f"{name}.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 def pytest_collection_modifyitems(items):
@@ -112,13 +70,11 @@ def browser():
     """One headless Chromium (Debian's, driven by playwright) for the session."""
     from playwright.sync_api import sync_playwright
 
-    if not Path(CHROMIUM).exists():
-        pytest.fail("Chromium is not installed: `apt-get install chromium` on Debian/Ubuntu "
-                    "(README.md, What a machine needs)")
     with sync_playwright() as p:
-        b = p.chromium.launch(executable_path=CHROMIUM, args=[
-            "--no-sandbox", "--disable-gpu", "--disable-background-networking",
-            "--disable-component-update", "--no-first-run", "--disable-sync"])
+        try:
+            b = launch(p)
+        except RuntimeError as exc:
+            pytest.fail(f"{exc} (README.md, What a machine needs)")
         yield b
         b.close()
 

@@ -21,7 +21,7 @@ from html.parser import HTMLParser
 
 import pytest
 
-from tests.conftest import BUILD, HTML, PAGES, ROOT
+from tests.helpers import BUILD, HTML, PAGES, ROOT
 from tests.test_browser import move_sweep
 
 pytestmark = pytest.mark.browser

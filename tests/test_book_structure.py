@@ -3,7 +3,7 @@
 import jupytext
 import pytest
 
-from tests.conftest import CHAPTERS, ROOT, TOC_FILES
+from tests.helpers import CHAPTERS, ROOT, TOC_FILES
 
 
 def test_there_are_chapters():

@@ -12,7 +12,7 @@ import nbformat
 import pytest
 
 from book import tooling
-from tests.conftest import CHAPTERS
+from tests.helpers import CHAPTERS
 
 HEADER = """---
 jupytext:

@@ -17,7 +17,7 @@ import re
 
 import pytest
 
-from tests.conftest import BUILD, PAGES, ROOT
+from tests.helpers import BUILD, PAGES, ROOT
 
 SHOTS = BUILD / "screenshots"
 pytestmark = pytest.mark.browser

@@ -12,7 +12,7 @@ import json
 import pytest
 from jupyter_server.services.kernels.connection.base import serialize_binary_message
 
-from tests.conftest import load_benchmark
+from tests.helpers import load_benchmark
 
 MESSAGE = {"header": {"msg_type": "comm_msg", "msg_id": "1"}, "parent_header": {"msg_id": "0"},
            "metadata": {}, "content": {"data": {"method": "update"}}, "channel": "iopub"}

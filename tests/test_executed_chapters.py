@@ -15,7 +15,7 @@ from pathlib import Path
 import nbformat
 import pytest
 
-from tests.conftest import BUILD, CHAPTERS
+from tests.helpers import BUILD, CHAPTERS
 
 EXECUTED = Path(os.environ.get("FLIGHTLIB_BOOK_HTML", BUILD / "_build" / "html")
                 ).parent / "jupyter_execute" / "chapters"

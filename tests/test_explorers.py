@@ -104,9 +104,9 @@ def test_live_figure_draws_each_change_at_once_outside_an_event_loop(explorer):
     control = _first_slider(explorer)
     slider = live.sliders[control.name]
     value = _values_along(control, 3)[-1]
-    frames = live.frames
+    frames = live.stats.frames
     slider.value = value
-    assert live.frames == frames + 1
+    assert live.stats.frames == frames + 1
     assert f"{control.label} = " in live.shown
     assert live.image.format == "url"
     assert bytes(live.image.value).startswith(b"data:image/png;base64,")
@@ -130,15 +130,15 @@ def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
 
     async def drag():
         loop = asyncio.get_running_loop()
-        frames = live.frames
+        frames = live.stats.frames
         slider.value = burst[0]
-        first = (live.frames - frames, live.picture[0], live.shown)
+        first = (live.stats.frames - frames, live.picture[0], live.shown)
         for value in burst[1:]:
             slider.value = value
-        coalesced = live.frames - frames
+        coalesced = live.stats.frames - frames
         await asyncio.sleep(0)          # the one scheduled redraw runs
         await asyncio.sleep(0.01)
-        draft, shown_draft, draft_format = live.frames, live.shown, live.picture[0]
+        draft, shown_draft, draft_format = live.stats.frames, live.shown, live.picture[0]
         # the rest frame is due settle_s after the last change, not the first
         due = live._settle_timer.when() - loop.time()
         await asyncio.sleep(live.settle_s + 0.2)
@@ -150,7 +150,7 @@ def test_live_figure_draws_at_once_and_coalesces_a_burst(explorer):
     assert coalesced == 1, f"{coalesced} frames drawn synchronously for a burst of {len(burst)}"
     assert draft == frames + 2, f"{draft - frames} drafts for a burst of {len(burst)} changes"
     assert 0.0 < due <= live.settle_s
-    assert live.frames == draft + 1, "no full frame once the slider rested"
+    assert live.stats.frames == draft + 1, "no full frame once the slider rested"
     assert (draft_format, live.picture[0]) == ("jpeg", "png")
     assert live.picture[1][:3] == b"\x89PN"
     expected = live.caption({control.name: slider.value})
@@ -247,7 +247,7 @@ def test_glyph_cache_keeps_the_pixels_of_overlapping_glyphs():
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.figure import Figure
 
-    from flightlib.explorers import _GlyphCache
+    from flightlib.explorers._glyphs import GlyphCache
 
     fig = Figure(figsize=(6.0, 3.0), dpi=100)
     FigureCanvasAgg(fig)
@@ -260,7 +260,7 @@ def test_glyph_cache_keeps_the_pixels_of_overlapping_glyphs():
                               style="italic" if k % 2 else "normal",
                               weight="bold" if k % 3 == 1 else "normal",
                               color=("k", "C0", "C3")[k % 3], alpha=0.6 if k == 4 else None))
-    cache = _GlyphCache()
+    cache = GlyphCache()
     assert cache.supported, "the glyph cache does not support this matplotlib"
     for step in range(4):
         for k, t in enumerate(texts):
@@ -275,3 +275,68 @@ def test_glyph_cache_keeps_the_pixels_of_overlapping_glyphs():
         assert not differ.any(), f"{int(differ.sum())} pixels differ at step {step}"
     assert any(len(runs) > 1 for runs in cache.strings.values()), \
         "no string had overlapping glyphs: the test did not exercise the second image"
+
+
+def _cached_and_plain(monkeypatch=None, name=None, replacement=None):
+    """A figure's pixels drawn by matplotlib and through a glyph cache whose private call
+    ``name`` (one of the module's wrappers of private matplotlib API) is replaced; and the
+    cache."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    from flightlib.explorers import _glyphs
+
+    fig = Figure(figsize=(3.0, 1.0), dpi=100)
+    FigureCanvasAgg(fig)
+    fig.text(0.05, 0.4, "ω = 0.0123 rad/km", fontsize=12)
+    fig.canvas.draw()
+    plain = np.asarray(fig.canvas.buffer_rgba()).copy()
+    cache = _glyphs.GlyphCache()
+    if name is not None:
+        monkeypatch.setattr(_glyphs, name, replacement)
+    with cache.installed(fig.canvas.get_renderer()):
+        fig.canvas.draw()
+    return plain, np.asarray(fig.canvas.buffer_rgba()).copy(), cache
+
+
+def _raises(*args, **kwargs):
+    raise RuntimeError("private API changed")
+
+
+# a changed signature as it would show: the real private method called with the arguments of
+# another release (a positional flags, a keyword it does not know) raises TypeError
+BROKEN = {
+    "layout raises": ("_layout", _raises),
+    "layout's signature changed": (
+        "_layout", lambda font, s, flags: font._layout(s, flags=flags, hinting=flags)),
+    "render's signature changed": (
+        "_render_glyph", lambda font, glyph, flags, fx, fy: font._render_glyph(glyph, flags)),
+    "paste's signature changed": (
+        "_paste", lambda renderer, image, x, y, gc: renderer._renderer.draw_text_image(
+            image, x, y, gc)),
+}
+
+
+@pytest.mark.parametrize("broken", list(BROKEN))
+def test_glyph_cache_falls_back_when_private_api_breaks(broken, monkeypatch):
+    """A private call that raises, or whose signature changed, switches the cache off at the
+    first text; that text and the rest are drawn by matplotlib, with the same pixels."""
+    plain, cached, cache = _cached_and_plain(monkeypatch, *BROKEN[broken])
+    assert not cache.supported and cache.failure is not None, cache.failure
+    assert (cached == plain).all()
+
+
+def test_the_unbroken_glyph_cache_stays_on():
+    plain, cached, cache = _cached_and_plain()
+    assert cache.supported and cache.failure is None and cache.strings
+    assert (cached == plain).all()
+
+
+def test_glyph_cache_is_off_on_an_untested_matplotlib(monkeypatch):
+    import matplotlib
+
+    from flightlib.explorers._glyphs import TESTED_MATPLOTLIB, GlyphCache
+
+    assert ".".join(matplotlib.__version__.split(".")[:2]) in TESTED_MATPLOTLIB
+    monkeypatch.setattr(matplotlib, "__version__", "9.9.0")
+    assert not GlyphCache().supported

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 from book import tooling
-from tests.conftest import CHAPTERS
+from tests.helpers import CHAPTERS
 
 pytestmark = pytest.mark.server
 

@@ -1,7 +1,7 @@
 """The live explorers in a real JupyterLab follow a mouse drag and settle on the released value.
 
-One JupyterLab session (started on loopback by `benchmarks/bench_drag.py`, which ``make bench``
-also runs to print the speed figures) opens every chapter with an explorer as a jupytext
+One JupyterLab session (`book.lab_drag.run_session`, which `benchmarks/bench_drag.py` also runs
+for ``make bench`` to print the speed figures) opens every chapter with an explorer as a jupytext
 notebook, runs all its cells and drags the explorer's first slider for about two seconds.
 Frame rate, lag and how soon the released value shows are never asserted here (the machine may
 be shared; `benchmarks/bench_drag.py` prints them, with the number of older frames that still
@@ -10,26 +10,23 @@ at all during a drag, an image that never shows the released value, or an image 
 value arriving after the released one (a stale-frame replay).
 """
 
-from pathlib import Path
-
 import pytest
 
-from tests.conftest import load_benchmark
+from book import lab_drag
+from book.browser import chromium
 
 pytestmark = [pytest.mark.lab, pytest.mark.server]
 
 
 @pytest.fixture(scope="module")
 def drags():
-    bench = load_benchmark("bench_drag")
-    if not Path(bench.CHROMIUM).exists():
+    if chromium() is None:
         pytest.fail("chromium is not installed (.ci/run installs Debian's chromium package)")
-    records = bench.run_session(log=lambda line: None)
-    print("\n" + bench.table(records))
+    records = lab_drag.run_session(log=lambda line: None)
     return {r["chapter"]: r for r in records}
 
 
-CHAPTERS = [path.stem for path, _ in load_benchmark("bench_drag").chapters_with_explorers()]
+CHAPTERS = [path.stem for path, _ in lab_drag.chapters_with_explorers()]
 
 
 def test_every_explorer_chapter_is_driven(drags):

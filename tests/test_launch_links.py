@@ -16,7 +16,7 @@ from urllib.parse import parse_qs, urlsplit
 import pytest
 import yaml
 
-from tests.conftest import PAGES, ROOT
+from tests.helpers import PAGES, ROOT
 
 CONFIG = yaml.safe_load((ROOT / "book" / "_config.yml").read_text())
 REPOSITORY = CONFIG["repository"]["url"].rstrip("/")

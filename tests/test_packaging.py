@@ -13,10 +13,11 @@ import subprocess
 import sys
 import tarfile
 import zipfile
+from pathlib import Path
 
 import pytest
 
-from tests.conftest import ROOT
+from tests.helpers import ROOT
 
 pytestmark = pytest.mark.slow
 
@@ -87,3 +88,71 @@ def test_every_module_and_explorer_imports_from_the_installed_wheel(installed):
     outside = {m: f for m, f in found["files"].items() if not f.startswith(str(scratch))}
     assert not outside, f"imported from outside the installed wheel: {outside}"
     assert len(found["explorers"]) >= 6, f"explorers found: {found['explorers']}"
+
+
+# ---- the library alone: the wheel in an environment of its declared dependencies ---------
+_CORE = """
+import importlib, importlib.util, json, pkgutil, sys
+import flightlib.propeller
+# what the propeller module alone pulls in (python-control imports pyplot, and so
+# matplotlib.widgets; the modules that use control are loaded next)
+loaded = sorted(m for m in ("ipywidgets", "IPython", "matplotlib.widgets") if m in sys.modules)
+names = [m.name for m in pkgutil.walk_packages(flightlib.__path__, "flightlib.")
+         if not m.name.startswith("flightlib.explorers")]
+for name in names:
+    importlib.import_module(name)
+from flightlib import aircraft, modes
+lam = modes.classify_longitudinal_modes(modes.longitudinal_matrix(aircraft.b747_longitudinal()))
+print(json.dumps({"modules": names, "modes": sorted(m.name for m in lam),
+                  "loaded": loaded,
+                  "installed": sorted(m for m in ("ipywidgets", "IPython")
+                                      if importlib.util.find_spec(m) is not None)}))
+"""
+_EXPLORERS = """
+import json
+from flightlib import explorers
+classes = explorers.all_explorers()
+print(json.dumps([c.__module__ + "." + c.__name__ for c in classes]))
+"""
+
+
+def _scratch_environment(folder, wheel, extra: str = ""):
+    """A fresh virtual environment in ``folder`` with the wheel (and ``extra``) installed from
+    PyPI as its metadata declares, at the versions of environment.txt (uv, from its cache)."""
+    uv = [str(Path(sys.executable).with_name("uv"))]
+    pins = folder / "pins.txt"
+    pins.write_text("\n".join(line for line in (ROOT / "environment.txt").read_text()
+                              .splitlines() if not line.startswith("-e ")))
+    subprocess.run([*uv, "venv", "--quiet", "--python", sys.executable, str(folder / "venv")],
+                   check=True, capture_output=True)
+    python = folder / "venv" / "bin" / "python"
+    done = subprocess.run([*uv, "pip", "install", "--quiet", "--python", str(python),
+                           "-c", str(pins), f"{wheel}{extra}"], capture_output=True, text=True)
+    assert done.returncode == 0, f"uv pip install failed:\n{done.stderr[-3000:]}"
+    return python
+
+
+def _run(python, code: str):
+    done = subprocess.run([str(python), "-I", "-c", code], capture_output=True, text=True,
+                          env={"MPLBACKEND": "Agg"}, cwd=python.parent)
+    assert done.returncode == 0, done.stderr[-3000:]
+    return json.loads(done.stdout)
+
+
+def test_the_library_installs_and_computes_without_its_extras(installed, tmp_path):
+    wheel, _ = installed
+    found = _run(_scratch_environment(tmp_path, wheel), _CORE)
+    assert "flightlib.propeller" in found["modules"] and len(found["modules"]) >= 18
+    assert {"phugoid", "short period"} <= set(found["modes"])
+    assert found["loaded"] == [] and found["installed"] == [], found
+
+
+def test_the_explorers_extra_brings_what_the_explorers_import(installed, tmp_path):
+    wheel, _ = installed
+    core = _scratch_environment(tmp_path / "core", wheel)
+    refused = subprocess.run([str(core), "-I", "-c", "import flightlib.explorers.modes"],
+                             capture_output=True, text=True, env={"MPLBACKEND": "Agg"})
+    assert refused.returncode != 0 and "ipywidgets" in refused.stderr + refused.stdout or \
+        "No module named" in refused.stderr, refused.stderr[-2000:]
+    found = _run(_scratch_environment(tmp_path / "extra", wheel, "[explorers]"), _EXPLORERS)
+    assert len(found) >= 6 and all(name.startswith("flightlib.explorers.") for name in found)

@@ -20,7 +20,7 @@ from pathlib import Path
 
 import pytest
 
-from tests.conftest import BUILD, ROOT, TOC_FILES
+from tests.helpers import BUILD, ROOT, TOC_FILES
 
 PDF = BUILD / "book.pdf"
 SINGLE_PAGE = BUILD / "_build" / "singlehtml" / "flightlib-book.html"

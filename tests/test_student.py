@@ -18,7 +18,7 @@ import nbformat
 import pytest
 
 from classroom.student import END, START, solution_code, strip_solutions, write_handouts
-from tests.conftest import CHAPTERS
+from tests.helpers import CHAPTERS
 
 EXECUTED = os.environ.get("FLIGHTLIB_STUDENT_EXECUTED")
 
