@@ -111,15 +111,22 @@ print(json.dumps({"modules": names, "modes": sorted(m.name for m in lam),
 _EXPLORERS = """
 import json
 from flightlib import explorers
-classes = explorers.all_explorers()
-print(json.dumps([c.__module__ + "." + c.__name__ for c in classes]))
+built = []
+for cls in explorers.all_explorers():
+    explorer = cls()
+    box = explorer.widget()                  # ipywidgets
+    assert explorer.jpeg()[:2] == b"\\xff\\xd8"  # Pillow encodes the live figure's drafts
+    built.append(cls.__module__ + "." + cls.__name__)
+print(json.dumps(built))
 """
+_WIDGET = "from flightlib.explorers.modes import ModesExplorer; ModesExplorer().widget()"
 
 
 def _scratch_environment(folder, wheel, extra: str = ""):
     """A fresh virtual environment in ``folder`` with the wheel (and ``extra``) installed from
     PyPI as its metadata declares, at the versions of environment.txt (uv, from its cache)."""
     uv = [str(Path(sys.executable).with_name("uv"))]
+    folder.mkdir(parents=True, exist_ok=True)
     pins = folder / "pins.txt"
     pins.write_text("\n".join(line for line in (ROOT / "environment.txt").read_text()
                               .splitlines() if not line.startswith("-e ")))
@@ -150,9 +157,9 @@ def test_the_library_installs_and_computes_without_its_extras(installed, tmp_pat
 def test_the_explorers_extra_brings_what_the_explorers_import(installed, tmp_path):
     wheel, _ = installed
     core = _scratch_environment(tmp_path / "core", wheel)
-    refused = subprocess.run([str(core), "-I", "-c", "import flightlib.explorers.modes"],
-                             capture_output=True, text=True, env={"MPLBACKEND": "Agg"})
-    assert refused.returncode != 0 and "ipywidgets" in refused.stderr + refused.stdout or \
-        "No module named" in refused.stderr, refused.stderr[-2000:]
+    refused = subprocess.run([str(core), "-I", "-c", _WIDGET], capture_output=True, text=True,
+                             env={"MPLBACKEND": "Agg"})
+    assert refused.returncode != 0 and "No module named 'ipywidgets'" in refused.stderr, \
+        refused.stderr[-2000:]
     found = _run(_scratch_environment(tmp_path / "extra", wheel, "[explorers]"), _EXPLORERS)
     assert len(found) >= 6 and all(name.startswith("flightlib.explorers.") for name in found)
