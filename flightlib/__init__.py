@@ -23,7 +23,9 @@ One module per concept of the sources (the architecture is in the repository's
                       identified from soundings (methods 1 and 2); Zadeh's system function;
                       the adjoint method for launch-vehicle loads (NASA/Hayes)
 ``checks``            the chapters' check cells and the reproduction ledger
-``plotting``          figure helpers; ``explorers`` the ipywidgets apps (one per chapter)
+``tables``            tables of formatted results, HTML in a notebook and text for nbval
+``plotting``          figure helpers; ``explorers`` the ipywidgets apps (one per chapter),
+                      installed with the ``explorers`` extra (ipywidgets, Pillow, IPython)
 
 Conventions: SI units and radians; frequencies carry their unit in their name (``omega``
 [rad/s], ``f_hz`` [Hz]); time or frequency runs along the last axis of an array; Etkin's

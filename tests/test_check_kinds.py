@@ -1,134 +1,146 @@
-"""Every recorded check says what kind of check it is, and a source check shows the source's
-number as the source prints it.
+"""What backs each recorded check, and each number of the prose (``book.provenance``).
 
-Static part (no execution): each ``check(...)`` call in a chapter's code cells names its
-``kind``; a ``"source"`` check gives ``ref`` (the equation, table or figure) and an ``expected``
-that is a literal number (or a list/tuple of them), so a reader can find it in the source; a
-``"cross-check"`` gives ``route``; and no check compares an expression with itself.
+Static part (no execution): each ``check(...)`` call in a chapter's code cells names its kind
+and what backs it (a source check: a literal expected value written in its quote, the quote in
+the source texts, and the reference; a reconstruction: its reference; a cross-check: its
+route); "OCR" is written only in a chapter's "Notes on the sources".
 
-Ledger part (after the book build): every check the chapters ran was recorded with a kind and
-a reference, which the reproduction ledger shows and counts per chapter and kind.
+After the book build: every number of the prose is printed by the chapter, and the ledger holds
+one row per check the build executed, with its kind and what backs it.
 """
 
 from __future__ import annotations
 
 import ast
 import json
-import numbers
-from pathlib import Path
 
-import jupytext
+import nbformat
 import pytest
 
+from book import provenance
+from book.tooling import EXECUTED
 from flightlib.checks import KINDS
-from tests.conftest import CHAPTERS, ROOT
+from tests.helpers import BUILD, CHAPTERS
 
-
-def _check_calls(chapter: Path):
-    """(cell number, call node, source line) for every ``check(...)`` in the code cells."""
-    nb = jupytext.read(chapter, fmt="md:myst")
-    for k, cell in enumerate(nb.cells):
-        if cell.cell_type != "code":
-            continue
-        source = "\n".join(line for line in cell.source.splitlines()
-                           if not line.lstrip().startswith(("%", "!")))
-        for node in ast.walk(ast.parse(source)):
-            if isinstance(node, ast.Call) and isinstance(node.func, ast.Name) \
-                    and node.func.id == "check":
-                yield k, node, ast.get_source_segment(source, node).splitlines()[0]
-
-
-def _is_number_literal(node) -> bool:
-    try:
-        value = ast.literal_eval(node)
-    except ValueError:
-        return False
-
-    def numeric(v):
-        if isinstance(v, (list, tuple)):
-            return len(v) > 0 and all(numeric(x) for x in v)
-        return isinstance(v, numbers.Number) and not isinstance(v, bool)
-
-    return numeric(value)
-
-
-def _text(node) -> bool:
-    """A non-empty string constant, or an f-string."""
-    return (isinstance(node, ast.Constant) and isinstance(node.value, str)
-            and node.value.strip() != "") or isinstance(node, ast.JoinedStr)
-
-
-def _problems(chapter: Path) -> list[str]:
-    found = []
-    for k, call, line in _check_calls(chapter):
-        where = f"{chapter.name} cell {k}: {line}"
-        kw = {w.arg: w.value for w in call.keywords}
-        if None in kw:
-            found.append(f"{where}: pass kind/ref/route/expected by name, not through **")
-            continue
-        args = list(call.args)
-        computed = args[1] if len(args) > 1 else kw.get("computed")
-        expected = args[2] if len(args) > 2 else kw.get("expected")
-        kind = kw.get("kind")
-        if not (isinstance(kind, ast.Constant) and kind.value in KINDS):
-            found.append(f"{where}: kind must be one of {KINDS}, written as a literal")
-            continue
-        if computed is not None and expected is not None \
-                and ast.dump(computed) == ast.dump(expected):
-            found.append(f"{where}: compares an expression with itself")
-        if kind.value == "source":
-            if "ref" not in kw or not _text(kw["ref"]):
-                found.append(f"{where}: a source check names its equation/table/figure in ref")
-            if expected is None or not _is_number_literal(expected):
-                found.append(f"{where}: a source check's expected value is the printed number, "
-                             "typed as a literal")
-        elif "route" not in kw or not _text(kw["route"]):
-            found.append(f"{where}: a cross-check names its independent route in route")
-    return found
+SOURCES = provenance.source_texts()
+HEADER = ("---\njupytext:\n  text_representation:\n    format_name: myst\nkernelspec:\n"
+          "  name: python3\n  display_name: Python 3\n---\n\n")
 
 
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
-def test_every_check_declares_its_kind(chapter):
-    calls = list(_check_calls(chapter))
-    assert calls, f"{chapter.name} records no checks"
-    problems = _problems(chapter)
-    assert not problems, "\n".join(problems)
+def test_every_check_says_what_backs_it(chapter):
+    assert list(provenance.check_calls(chapter)), f"{chapter.name} records no checks"
+    problems = provenance.check_problems(chapter, sources=None)
+    assert not problems, "\n".join(map(str, problems))
 
 
-def test_the_rules_catch_what_they_should(tmp_path):
-    """The static rules on a tiny chapter with one good and four bad checks."""
+@pytest.mark.skipif(SOURCES is None, reason="the source texts (../shared/seeds or "
+                                            "$FLIGHTLIB_SOURCES) are not on this machine")
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
+def test_every_source_quote_is_in_the_sources(chapter):
+    problems = [p for p in provenance.check_problems(chapter, sources=SOURCES)
+                if "source texts" in p.what]
+    assert not problems, "\n".join(map(str, problems))
+
+
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
+def test_the_excerpts_story_is_told_in_the_source_notes(chapter):
+    problems = provenance.notes_problems(chapter)
+    assert not problems, "\n".join(map(str, problems))
+
+
+def test_the_check_rules_catch_what_they_should(tmp_path):
+    """The static rules on a tiny chapter with two good checks and six bad ones."""
     chapter = tmp_path / "99-x.md"
     chapter.write_text(
-        "---\njupytext:\n  text_representation:\n    format_name: myst\nkernelspec:\n"
-        "  name: python3\n  display_name: Python 3\n---\n\n"
-        "```{code-cell} ipython3\n"
-        "check('a', x, 0.0489, kind='source', ref='eq. (3.12)', rtol=1e-3)\n"
-        "check('b', x, y, kind='source', ref='eq. (3.12)')\n"
-        "check('c', x, x, kind='cross-check', route='the same')\n"
-        "check('d', x, 1.0)\n"
-        "check('e', x, 2.0, kind='cross-check')\n"
+        HEADER + "```{code-cell} ipython3\n"
+        "check('a', x, .0489, kind='source', quote='is very small (.0489) and', "
+        "reference='sec. 3.2.1', rtol=1e-3)\n"
+        "check('b', x, -0.373 + 0.889j, kind='source', quote='A3 = - 0.373 + j0.889', "
+        "reference='eq. (3.10)')\n"
+        "check('c', x, y, kind='source', quote='y', reference='eq. (3.12)')\n"
+        "check('d', x, 0.693, kind='source', quote='half the amplitude', reference='(3.3,25)')\n"
+        "check('e', x, x, kind='cross-check', route='the same')\n"
+        "check('f', x, 1.0)\n"
+        "check('g', x, 2.0, kind='reconstruction', route='memory')\n"
+        "check('h', x, 2.0, kind='cross-check', route='simulation', quote='2.0')\n"
         "```\n")
-    problems = _problems(chapter)
-    assert len(problems) == 4, problems
-    assert "printed number" in problems[0] and "itself" in problems[1]
-    assert "kind must be" in problems[2] and "route" in problems[3]
+    sources = ["it is very small (.0489) and A3 = - 0.373 + j0.889"]
+    problems = [p.what for p in provenance.check_problems(chapter, sources=sources)]
+    assert len(problems) == 8, problems
+    assert "printed number" in problems[0]
+    assert "0.693 is not written in the quote" in problems[1]
+    assert "not found in the source texts" in problems[2]
+    assert "itself" in problems[3] and "kind must be" in problems[4]
+    assert "gives reference=" in problems[5] and "takes no route=" in problems[6]
+    assert "takes no quote=" in problems[7]
+    assert "-0.373 + j0.889" not in " ".join(problems[:2])  # the complex literal by its parts
 
 
-def _ledger_rows() -> dict[str, list[dict]]:
-    from flightlib.checks import ledger_dir
+def test_the_prose_rules_catch_what_they_should(tmp_path):
+    chapter = tmp_path / "99-y.md"
+    chapter.write_text(
+        HEADER + "Damping 0.0489, a rise of 20 per cent, 15 to 40 times; see Fig. 2.12, "
+        "eqs. (59)-(75) and (2.6,45); $x = 0.25$ and `rtol=1e-3`.\n\n"
+        "```{code-cell} ipython3\nprint(0.04893, '20.4 %', 14.6)  # 0.999\n```\n")
+    nb = nbformat.v4.new_notebook(cells=[nbformat.v4.new_code_cell(
+        "print(0.04893, '20.4 %', 14.6)  # 0.999", outputs=[nbformat.v4.new_output(
+            "stream", text="0.04893 20.4 % 14.6\n")])])
+    found = provenance.prose_numbers(chapter.read_text().split("---\n\n", 1)[1])
+    assert found == [("20", "percent"), ("15", "multiple"), ("40", "multiple"),
+                     ("0.0489", "decimal")]
+    problems = [p.what for p in provenance.prose_problems(chapter, nb)]
+    assert len(problems) == 1 and problems[0].startswith("40 (multiple)"), problems
+    printed = provenance.printed_numbers(["x = 0.2"], [])
+    assert not provenance.backed("20", "percent", printed)  # a percentage is printed as one
+    assert not provenance.backed("0.999", "decimal", provenance.printed_numbers(["# 0.999"], []))
 
-    folder = ledger_dir()
-    return {p.stem: json.loads(p.read_text()) for p in sorted(folder.glob("*.json"))
-            if (ROOT / "chapters" / f"{p.stem}.md").exists()}
+
+def test_the_notes_rule_catches_what_it_should(tmp_path):
+    chapter = tmp_path / "99-z.md"
+    chapter.write_text(HEADER + "## Theory\n\nThe OCR lost a sign.\n\n"
+                       "```{exercise}\n:label: ex\nThe OCR reads x.\n```\n\n"
+                       "## Notes on the sources\n\nThe OCR reads 0.033.\n")
+    problems = [p.what for p in provenance.notes_problems(chapter)]
+    assert len(problems) == 2 and "in an exercise" in problems[1], problems
 
 
 @pytest.mark.book
-def test_ledger_rows_carry_kind_and_reference():
-    rows = _ledger_rows()
-    assert set(rows) == {c.stem for c in CHAPTERS}, "the book build writes a ledger per chapter"
-    for chapter, entries in rows.items():
-        assert entries, f"{chapter}: no checks recorded"
-        unclassified = [r["label"] for r in entries if r.get("kind") not in KINDS]
-        assert not unclassified, f"{chapter}: checks without a kind: {unclassified[:5]}"
-        missing = [r["label"] for r in entries if not r.get("reference")]
-        assert not missing, f"{chapter}: checks without a reference or route: {missing[:5]}"
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
+def test_every_number_in_the_prose_is_printed_by_the_chapter(chapter):
+    executed = EXECUTED / "chapters" / f"{chapter.stem}.ipynb"
+    problems = provenance.prose_problems(chapter, executed)
+    assert not problems, "\n".join(map(str, problems))
+
+
+def _static_calls(chapter) -> tuple[int, int]:
+    """(check calls outside any loop or function, those inside one) in the code cells."""
+    plain = looped = 0
+    for _, cell in provenance.read_cells(chapter):
+        if cell.cell_type != "code":
+            continue
+        tree = ast.parse(provenance._python(cell.source))
+        inner = set()
+        for node in ast.walk(tree):
+            if isinstance(node, (ast.For, ast.While, ast.FunctionDef, ast.ListComp,
+                                 ast.GeneratorExp, ast.Lambda)):
+                inner |= {id(n) for n in ast.walk(node) if isinstance(n, ast.Call)}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "check":
+                looped += id(node) in inner
+                plain += id(node) not in inner
+    return plain, looped
+
+
+@pytest.mark.book
+def test_the_ledger_holds_every_check_the_build_ran():
+    folder = BUILD / "ledger"
+    for chapter in CHAPTERS:
+        data = json.loads((folder / f"{chapter.stem}.json").read_text())
+        rows = data["checks"]
+        plain, looped = _static_calls(chapter)
+        assert len(rows) == plain if not looped else len(rows) >= plain + looped, (
+            f"{chapter.stem}: {len(rows)} ledger rows for {plain} check calls "
+            f"(+{looped} in loops)")
+        assert all(r["kind"] in KINDS and r["reference"] for r in rows)
+        assert all(bool(r.get("quote")) == (r["kind"] == "source") for r in rows), chapter.stem

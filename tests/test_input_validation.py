@@ -54,6 +54,7 @@ from flightlib import (
     modes,
     plotting,
     routh,
+    tables,
 )
 from flightlib import linear_systems as ls
 from flightlib import propeller as pr
@@ -75,6 +76,7 @@ VALIDATED_MODULES = [
     "flightlib.mode_sensitivity",
     "flightlib.aircraft",
     "flightlib.checks",
+    "flightlib.tables",
     "flightlib.admittances",
     "flightlib.routh",
     "flightlib.linear_systems",
@@ -366,17 +368,34 @@ add(checks.read_ledger, dict(folder=Path(flightlib.__file__).parent),
     allow={"folder": {"str"}})  # a str is a path; "abc" is refused as a missing folder
 # The checker a chapter makes: a mismatch of computed and expected is an AssertionError by
 # design (a failed check), so those two take any value; label and tolerances are checked.
-# A source check names where the source prints its number (ref), a cross-check its route.
+# A source check quotes the source's words that print its number and names where they are;
+# a reconstruction names its reference, a cross-check its route.
 _checker = checks.for_chapter("99-validation", record=False)
 add(_checker,
-    dict(label="a number", computed=1.0, expected=1.0, kind="source", ref="eq. (1)",
-         rtol=1e-9, atol=0.0),
-    text=("label", "ref"), nonnegative=("rtol", "atol"), unchecked=("computed", "expected"),
-    id="checks.for_chapter.check")
+    dict(label="a number", computed=1.0, expected=1.0, kind="source", quote="it is 1.0",
+         reference="eq. (1)", rtol=1e-9, atol=0.0),
+    text=("label", "quote", "reference"), nonnegative=("rtol", "atol"),
+    unchecked=("computed", "expected"), id="checks.for_chapter.check")
+add(_checker,
+    dict(label="a number", computed=1.0, expected=1.0, kind="reconstruction",
+         reference="restored as ln 2"),
+    text=("label", "reference"), unchecked=("computed", "expected"),
+    id="checks.for_chapter.check (reconstruction)")
 add(_checker,
     dict(label="a number", computed=1.0, expected=1.0, kind="cross-check", route="closed form"),
     text=("label", "route"), unchecked=("computed", "expected"),
     id="checks.for_chapter.check (cross-check)")
+add(checks.quote_numbers, dict(quote="(0.0489)"), text=("quote",))
+add(checks.code_fingerprint, dict(chapter=Path(__file__).parent.parent / "chapters"
+                                  / "01-transforms.md"),
+    unchecked=("chapter",))  # a path; jupytext refuses what is not a readable chapter
+
+
+# ======================================================================================
+# flightlib.tables
+# ======================================================================================
+add(tables.Table, dict(rows=[["a", "b"]], header=["x", "y"], caption="c"),
+    text=("caption",), unchecked=("rows", "header"))  # sequences of strings, checked by hand
 
 
 # ======================================================================================
@@ -549,8 +568,8 @@ add(wm.mean_wind_profile, dict(h=np.array([2.0, 11.5]), peak=25.0, h_peak=11.5, 
     positive=("width",))   # h [km], peak wind and its altitude of either sign
 _h_wm = np.linspace(0.0, 4.0, 5)
 add(wm.filter_covariance, dict(filt=_truth, altitudes=_h_wm), ndim={"altitudes": (1,)})
-add(wm.filter_variance, dict(filt=_truth, altitudes=_h_wm, state=True),
-    ndim={"altitudes": (1,)})
+add(wm.filter_variance, dict(filt=_truth, altitudes=_h_wm, state=True, rtol=1e-10),
+    ndim={"altitudes": (1,)}, positive=("rtol",))
 add(wm.step_transitions, dict(filt=_truth, altitudes=_h_wm, rtol=1e-8),
     ndim={"altitudes": (1,)}, positive=("rtol",))
 add(wm.simulate_profiles, dict(filt=_truth, altitudes=_h_wm, n=3, rng=1, mean=np.ones(5)),
@@ -570,7 +589,7 @@ add(ws.smooth_covariance, dict(covariance=_C_syn, altitudes=_h_syn, window_km=3.
     positive=("window_km", "polyorder"), matched=(("covariance", "altitudes"),))
 add(ws.synthesize_from_covariance,
     dict(covariance=_C_syn, altitudes=_h_syn, window_km=3.0, smooth_km=2.0, stable=True,
-         iterate=True),
+         iterate=True, denominator=(0.8, 0.2)),
     ndim={"covariance": (2,), "altitudes": (1,)}, square=("covariance",),
     positive=("window_km", "smooth_km"), matched=(("covariance", "altitudes"),))
 add(ws.synthesize_shaping_filter,
@@ -718,10 +737,11 @@ add(pr.propeller_transfer_lines,
          harmonics=pr.azimuth_harmonics(_prop, n_theta=16)),
     nonnegative=("p_max",), positive=("n_theta",), ndim={"wavenumber": (1,)})
 add(pr.simulate_gust_response,
-    dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, theta1=np.array([0.0, 1.0])),
-    ndim={"wavenumber": (1, 2), "theta1": (0, 1)})
-add(pr.lines_from_simulation, dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, n_samples=16),
-    positive=("n_samples",), ndim={"wavenumber": (1,)})
+    dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, theta1=np.array([0.0, 1.0]), blade=2),
+    positive=("blade",), ndim={"wavenumber": (1, 2), "theta1": (0, 1)})
+add(pr.lines_from_simulation,
+    dict(prop=_prop, wavenumber=_k_wave, f_i=0.5, n_samples=16, blade=1),
+    positive=("n_samples", "blade"), ndim={"wavenumber": (1,)})
 add(tb.energy_spectrum, dict(k=np.array([0.0, 0.01, 1.0]), sigma=1.0, L=10.0, model="dryden"),
     nonnegative=("k", "sigma"), positive=("L",))   # flightlib.turbulence, used by propeller
 add(tb.random_fourier_modes, dict(n_modes=3, sigma=1.0, L=10.0, k_max=2.0, rng=1, model="dryden",
@@ -736,8 +756,8 @@ add(pr.disk_load_spectrum,
     nonnegative=("sigma", "p_max"), positive=("scale",), ndim={"f": (0, 1)})
 add(pr.point_load_spectrum,
     dict(prop=_prop.replace(sears="per-line"), f=np.array([0.0, 3.0]), sigma=2.0, scale=300.0,
-         model="von-karman"),
-    nonnegative=("sigma",), positive=("scale",), ndim={"f": (0, 1)})
+         model="von-karman", decorrelation=0.05, nodes=16),
+    nonnegative=("sigma", "decorrelation"), positive=("scale", "nodes"), ndim={"f": (0, 1)})
 
 # ======================================================================================
 # flightlib.plotting and flightlib.explorers

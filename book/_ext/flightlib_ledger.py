@@ -1,30 +1,44 @@
 """Sphinx extension: the reproduction ledger, made at build time from the chapters' check cells.
 
-Every ``check(...)`` a chapter runs is recorded by ``flightlib.checks`` in
-``build/ledger/<chapter>.json``. The ``{reproduction-ledger}`` directive turns those records
-into one table per chapter: what is compared, the kind of check ("source": a number the source
-prints, with the equation, table or figure; "cross-check": two independent routes, with the
-route named), the expected and the computed value and whether the check passed, and a count of
-the checks per chapter and kind. So that it sees every chapter's checks, the page holding it is
-read after all other documents (which the notebook executor runs as it reads them) and is re-read
-on every build.
+Loading the extension sets ``FLIGHTLIB_LEDGER_DIR`` to the build folder's ``ledger/`` (beside
+``_build``), so the kernels that execute the chapters record their checks there
+(``flightlib.checks`` records only when asked). The ``{reproduction-ledger}`` directive turns
+those records into one table per chapter: what is compared, the kind of check, what backs it
+(for a source check the source's words that print the number and where; for a reconstruction
+the reference of the restored value; for a cross-check the independent route), the expected
+and the computed value and whether the check passed, and counts per kind. The page is read
+after all other documents (which the notebook executor runs as it reads them) and on every
+build. It is made from one complete execution: a chapter of the table of contents whose ledger
+is missing, or was recorded from other code than the chapter's current code cells, fails the
+build with a message that names it.
 """
 
 from __future__ import annotations
 
 import json
+import os
 from pathlib import Path
 
 from docutils import nodes
 from docutils.statemachine import StringList
+from sphinx.errors import ExtensionError
 from sphinx.util.docutils import SphinxDirective
 
 LEDGER_DOC = "book/ledger"
+#: What the ledger calls each kind of check in its summary.
+KIND_WORDS = {"source": "reproduced from a number the source prints",
+              "reconstruction": "compared with a value restored where the source lost it",
+              "cross-check": "cross-checked by an independent route"}
 
 
-def _short(value, limit: int = 60) -> str:
+def _cell(text: str) -> str:
+    """Text safe inside a Markdown table cell: no column break, no line break."""
+    return " ".join(str(text).split()).replace("|", "\\|")
+
+
+def _short(value, limit: int = 48) -> str:
     if isinstance(value, dict) and "size" in value:
-        what = "|values|" if value.get("complex") else "values"
+        what = "magnitudes" if value.get("complex") else "values"
         return f"{value['size']} {what} in [{value['min']:.4g}, {value['max']:.4g}]"
     if isinstance(value, list):
         flat = json.dumps(value)
@@ -34,8 +48,38 @@ def _short(value, limit: int = 60) -> str:
         flat = f"{value:.6g}"
     else:
         flat = str(value)
-    flat = flat.replace("|", "\\|")
-    return flat if len(flat) <= limit else flat[: limit - 3] + "..."
+    flat = flat if len(flat) <= limit else flat[: limit - 3] + "..."
+    return _cell(flat)
+
+
+def _backing(row: dict) -> str:
+    if row["kind"] == "source":
+        return f"{_cell(row['reference'])}: “{_cell(row.get('quote') or '')}”"
+    return _cell(row["reference"])
+
+
+def chapter_ledgers(folder: Path, chapters: list[str], root: Path) -> dict[str, list[dict]]:
+    """Each chapter's recorded checks; raises when one is missing or stale (names which)."""
+    from flightlib.checks import code_fingerprint
+
+    ledgers = {}
+    for doc in chapters:
+        stem = Path(doc).name
+        path = folder / f"{stem}.json"
+        if not path.is_file():
+            raise ExtensionError(
+                f"the reproduction ledger has no record of {doc}: it was not executed in this "
+                f"build (its outputs came from the execution cache). Empty the cache "
+                f"(make clean) and build again.")
+        data = json.loads(path.read_text())
+        current = code_fingerprint(root / f"{doc}.md")
+        if data.get("fingerprint") != current:
+            raise ExtensionError(
+                f"the reproduction ledger of {doc} ({path}) was recorded from other code than "
+                f"the chapter's current code cells. Empty the cache (make clean) and build "
+                f"again.")
+        ledgers[doc] = data["checks"]
+    return ledgers
 
 
 class ReproductionLedger(SphinxDirective):
@@ -44,46 +88,39 @@ class ReproductionLedger(SphinxDirective):
     has_content = False
 
     def run(self):
-        from flightlib.checks import KINDS, ledger_dir
+        from flightlib.checks import KINDS
 
-        folder = ledger_dir()
-        chapters = sorted(folder.glob("*.json")) if folder.is_dir() else []
-        known = set(self.env.found_docs)
+        chapters = sorted(d for d in self.env.found_docs if d.startswith("chapters/"))
+        ledgers = chapter_ledgers(Path(os.environ["FLIGHTLIB_LEDGER_DIR"]), chapters,
+                                  Path(self.env.srcdir))
         lines: list[str] = []
+        counts = {kind: 0 for kind in KINDS}
         total = passed = 0
-        counts: dict[str, dict[str, int]] = {}
-        for path in chapters:
-            doc = f"chapters/{path.stem}"
-            if doc not in known:
-                continue
-            rows = json.loads(path.read_text())
+        for doc, rows in ledgers.items():
             total += len(rows)
             passed += sum(r["passed"] for r in rows)
             kinds = {kind: sum(r["kind"] == kind for r in rows) for kind in KINDS}
-            counts[doc] = kinds
+            for kind, n in kinds.items():
+                counts[kind] += n
             by_kind = ", ".join(f"{n} {kind}" for kind, n in kinds.items() if n)
             lines += ["", f"## {{doc}}`/{doc}`", "",
                       f"{len(rows)} checks ({by_kind}), {sum(r['passed'] for r in rows)} "
                       "passed.", "",
-                      "| # | compared | kind | source reference or independent route | "
-                      "expected | computed | max difference | tolerance | result |",
-                      "|---|---|---|---|---|---|---|---|---|"]
+                      "| # | compared | kind | backed by | expected | computed | "
+                      "difference, tolerance | result |",
+                      "|---|---|---|---|---|---|---|---|"]
             for k, r in enumerate(rows, start=1):
                 tol = f"rtol {r['rtol']:g}" + (f", atol {r['atol']:g}" if r["atol"] else "")
-                label = r["label"].replace("|", "\\|")
                 dev = r.get("deviation")
                 dev = "-" if dev is None else f"{dev:.2g}"
-                reference = r.get("reference", "").replace("|", "\\|") or "-"
-                lines.append(f"| {k} | {label} | {r['kind']} | {reference} | "
-                             f"{_short(r['expected'])} | "
-                             f"{_short(r['computed'])} | {dev} | {tol} | "
+                lines.append(f"| {k} | {_cell(r['label'])} | {r['kind']} | {_backing(r)} | "
+                             f"{_short(r['expected'])} | {_short(r['computed'])} | "
+                             f"{dev}; {tol} | "
                              f"{'passed' if r['passed'] else '**FAILED**'} |")
-        n_source = sum(c["source"] for c in counts.values())
-        n_cross = sum(c["cross-check"] for c in counts.values())
-        summary = nodes.paragraph(text=f"{total} checks recorded across {len(counts)} "
-                                       f"chapter(s): {n_source} against a number the source "
-                                       f"prints, {n_cross} cross-checks between independent "
-                                       f"routes; {passed} passed, {total - passed} failed.")
+        parts = "; ".join(f"{counts[kind]} {KIND_WORDS[kind]}" for kind in KINDS)
+        summary = nodes.paragraph(text=f"{total} checks recorded across {len(ledgers)} "
+                                       f"chapters: {parts}. {passed} passed, "
+                                       f"{total - passed} failed.")
         container = nodes.container(classes=["reproduction-ledger"])
         self.state.nested_parse(StringList(lines, source="reproduction-ledger"),
                                 self.content_offset, container)
@@ -116,7 +153,14 @@ def _dedupe_scripts(app, pagename, templatename, context, doctree):
     scripts[:] = unique
 
 
+def _ledger_folder(app) -> Path:
+    """``ledger/`` in the build folder: ``--path-output`` holds ``_build/<builder>``."""
+    return Path(app.outdir).resolve().parents[1] / "ledger"
+
+
 def setup(app):
+    # the kernels that execute the chapters inherit this process's environment
+    os.environ["FLIGHTLIB_LEDGER_DIR"] = str(_ledger_folder(app))
     app.add_directive("reproduction-ledger", ReproductionLedger)
     app.connect("html-page-context", _dedupe_scripts)
     app.connect("env-before-read-docs", _read_ledger_last)
@@ -124,4 +168,4 @@ def setup(app):
     return {"version": "1.0", "parallel_read_safe": False, "parallel_write_safe": True}
 
 
-__all__ = ["setup", "ReproductionLedger", "Path"]
+__all__ = ["setup", "ReproductionLedger", "chapter_ledgers"]
