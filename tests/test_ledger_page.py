@@ -13,7 +13,8 @@ sys.path.insert(0, str(ROOT / "book" / "_ext"))
 import flightlib_ledger as ledger  # noqa: E402
 
 CHAPTER = ("---\njupytext:\n  text_representation:\n    format_name: myst\nkernelspec:\n"
-           "  name: python3\n  display_name: Python 3\n---\n\n```{code-cell} ipython3\nx = 1\n```\n")
+           "  name: python3\n  display_name: Python 3\n---\n\n"
+           "```{code-cell} ipython3\nx = 1\n```\n")
 
 
 def _write(folder, stem, fingerprint, rows=()):
