@@ -37,6 +37,17 @@ def test_slider_has_a_label_and_a_value_text(sweep_html):
     assert 'aria-valuetext="' in slider
 
 
+def test_the_slider_shows_its_setting(sweep_html):
+    control, html = sweep_html
+    slider = re.search(r'<input id="(_anim_slider[0-9a-f]+)"[^>]*>', html)
+    shown = re.search(r'<output id="(_flightlib_value[0-9a-f]+)" class="flightlib-sweep-value" '
+                      r'for="(\w+)">([^<]*)</output>', html[slider.end():])
+    assert shown and shown.group(2) == slider.group(1), "no output beside the slider"
+    assert shown.group(3).startswith(f"{control.label} = ")
+    assert f"document.getElementById({shown.group(1)!r})".replace("'", '"') in html
+    assert "value.textContent = settings[k]" in html
+
+
 def test_explicit_alt_is_used_and_checked():
     explorer = CLASSES[0]()
     first = next(c for c in explorer.controls if c.kind != "choice")

@@ -8,6 +8,11 @@
   ``make pdf`` (the single-page build printed by Chromium): no navigation, sidebars or
   buttons; each chapter on a new page; figures kept whole; the explorers' sweeps shown as their
   first frame without the player controls.
+* ``static/flightlib-screen.js``: the header's menu buttons forward their clicks to the
+  buttons the themes' handlers are attached to, so the contents drawer opens on a phone and
+  the sidebar collapses on a desktop.
+* ``static/flightlib-screen.css``: display and inline equations wider than the column, and
+  wide tables, scroll inside their own box (tables with a shadow at the hidden edge).
 """
 
 from __future__ import annotations
@@ -38,4 +43,6 @@ def setup(app):
     app.connect("builder-inited", _add_static)
     app.connect("html-page-context", _listitem_citations)
     app.add_css_file("flightlib-print.css")
+    app.add_css_file("flightlib-screen.css")
+    app.add_js_file("flightlib-screen.js")
     return {"version": "1.0", "parallel_read_safe": True, "parallel_write_safe": True}

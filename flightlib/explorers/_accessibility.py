@@ -37,11 +37,12 @@ def figure_description(figure) -> str:
 
 
 def accessible_animation(html: str, description: str, label: str, settings: list[str]) -> str:
-    """Give matplotlib's ``to_jshtml`` animation a text alternative and a labelled slider.
+    """Give matplotlib's ``to_jshtml`` animation a text alternative and a labelled slider that
+    shows its value.
 
     The frame image gets ``alt`` = ``description`` plus the setting it shows, kept current by
     a small script as the frame changes; the range input gets ``aria-label`` = ``label`` and an
-    ``aria-valuetext`` naming the setting.
+    ``aria-valuetext`` naming the setting, and an ``<output>`` beside it shows the setting.
     """
     import html as html_lib
     import json
@@ -56,14 +57,20 @@ def accessible_animation(html: str, description: str, label: str, settings: list
     html = html.replace(found.group(0), f'{found.group(0)} alt="{esc(alts[0])}"', 1)
     html = html.replace(slider.group(0), f'{slider.group(0)} aria-label="{esc(label)}" '
                         f'aria-valuetext="{esc(settings[0])}"', 1)
+    end = html.index(">", html.index(slider.group(0))) + 1    # the slider's tag ends here
+    value_id = slider.group(1).replace("_anim_slider", "_flightlib_value")
+    html = (html[:end] + f'\n    <output id="{value_id}" class="flightlib-sweep-value" '
+            f'for="{slider.group(1)}">{esc(settings[0])}</output>' + html[end:])
     script = (
         "<script>(function() {\n"
         f"  var img = document.getElementById({json.dumps(found.group(1))});\n"
         f"  var slider = document.getElementById({json.dumps(slider.group(1))});\n"
+        f"  var value = document.getElementById({json.dumps(value_id)});\n"
         f"  var alts = {json.dumps(alts)};\n  var settings = {json.dumps(settings)};\n"
         "  function sync() {\n    var k = parseInt(slider.value) || 0;\n"
         "    if (k >= 0 && k < alts.length) {\n      img.alt = alts[k];\n"
-        "      slider.setAttribute('aria-valuetext', settings[k]);\n    }\n  }\n"
+        "      slider.setAttribute('aria-valuetext', settings[k]);\n"
+        "      if (value) { value.textContent = settings[k]; }\n    }\n  }\n"
         "  if (img && slider) {\n"
         "    new MutationObserver(sync).observe(img, {attributes: true, "
         "attributeFilter: ['src']});\n"
