@@ -23,9 +23,10 @@ what (every item on both sides is a recollection of the same book):
 * its eigenvalues against the recalled roots -0.3719 +/- 0.8875i (short period) and
   -0.003289 +/- 0.0672i (phugoid), to 0.1 %.
 
-The only comparison with a number printed in a source at hand is the modes chapter's: the
-747 phugoid reproduces McLean's printed DELTA phugoid (3.9) and his short period (3.10) to
-0.3 %, at the same flight condition.
+The modes chapter shows the 747's roots beside McLean's printed DELTA roots (3.9)-(3.10),
+a different aircraft in a similar condition (Mach 0.8 at 12.2 km against DELTA FC4's 13 km):
+its phugoid rounds to McLean's figures and its short-period root is 0.26 % from his. That is
+a comparison of two aircraft, shown and not checked.
 
 Lateral: I trust Etkin & Reid's published roots only to two significant figures (roll
 subsidence -0.56, spiral -0.0073, Dutch roll -0.033 +/- 0.95i), and the tests assert no more.
@@ -39,9 +40,10 @@ transfer functions; no check depends on them.
 McLean's aircraft DELTA, flight condition 4
 -------------------------------------------
 McLean (1990) eq. (3.8) prints the longitudinal matrix of DELTA (Mach 0.8, 13,000 m, cruise;
-Appendix B, absent from the excerpt). The OCR lost signs and an exponent; `DELTA_FC4_OCR`
-keeps the literal reading. Its trace, -0.971, cannot give McLean's quoted roots (3.9)-(3.10),
-whose sum is -0.7526, whatever the garbled off-diagonal entries are.
+Appendix B, absent from the excerpt). The excerpt's text of it lost the signs of the first
+column and an exponent; `DELTA_FC4_AS_PRINTED` keeps the literal reading. Its trace, -0.971
+(or -0.905 if X_u's lost sign is +), cannot give McLean's quoted roots (3.9)-(3.10), whose sum
+is -0.7526, whatever the garbled off-diagonal entries are.
 """
 
 from __future__ import annotations
@@ -61,7 +63,7 @@ __all__ = [
     "B747_LATERAL_NONDIMENSIONAL",
     "B747_PRINTED_LONGITUDINAL_A",
     "B747_PUBLISHED_EIGENVALUES",
-    "DELTA_FC4_OCR",
+    "DELTA_FC4_AS_PRINTED",
     "MCLEAN_DELTA_FC4_QUOTED",
     "b747_longitudinal",
     "b747_lateral",
@@ -140,16 +142,17 @@ B747_PUBLISHED_EIGENVALUES = {
     "Dutch roll": -0.033 + 0.95j,
 }
 
-#: McLean (3.8), DELTA flight condition 4, literal OCR reading. Garbled in the OCR: the
-#: signs of the first column (read here as -0.033, -0.168), an unreadable symbol between
-#: -0.168 and -0.387 (dropped), and the exponent of "55 x 10^-?" (read as 5.5e-5).
-DELTA_FC4_OCR = np.array([
+#: McLean (3.8), DELTA flight condition 4, as the excerpt prints it. Garbled there: the signs
+#: of the first column (read here as -0.033, -0.168), an unreadable symbol between -0.168 and
+#: -0.387 (dropped), and the exponent of "55 x 10^-?" (read as 5.5e-5).
+DELTA_FC4_AS_PRINTED = np.array([
     [-0.033, 0.0001, 0.0, -9.81],
     [-0.168, -0.387, 260.0, 0.0],
     [5.5e-5, -0.0064, -0.551, 0.0],
     [0.0, 0.0, 1.0, 0.0]])
 
-#: McLean's quoted results for DELTA FC4: eqs. (3.9), (3.10) and the text after them.
+#: McLean's quoted results for DELTA FC4: eqs. (3.9), (3.10) and the text after them. The
+#: excerpt prints (3.9) as "+ 0.0033 + 70.0672" (sign lost, j read as 7): restored here.
 MCLEAN_DELTA_FC4_QUOTED = {
     "phugoid": -0.0033 + 0.0672j, "short period": -0.373 + 0.889j,
     "zeta_phugoid": 0.0489, "omega_phugoid": 0.067,

@@ -138,14 +138,16 @@ def test_b747_reproduces_mcleans_short_period_to_half_a_percent():
     assert sp.damping_ratio == pytest.approx(q["zeta_short_period"], rel=5e-3)
 
 
-def test_delta_fc4_ocr_matrix_cannot_give_mcleans_roots():
-    # The sum of the roots is the trace; McLean's quoted roots sum to -0.7526, the OCR
+def test_delta_fc4_printed_matrix_cannot_give_mcleans_roots():
+    # The sum of the roots is the trace; McLean's quoted roots sum to -0.7526, the printed
     # diagonal to -0.971, independent of every garbled off-diagonal entry.
     q = ac.MCLEAN_DELTA_FC4_QUOTED
     quoted_sum = 2 * (q["phugoid"].real + q["short period"].real)
     assert quoted_sum == pytest.approx(-0.7526, abs=1e-12)
-    assert np.trace(ac.DELTA_FC4_OCR) == pytest.approx(-0.971, abs=1e-12)
-    sp, _ = _upper_roots(ac.DELTA_FC4_OCR)
+    assert np.trace(ac.DELTA_FC4_AS_PRINTED) == pytest.approx(-0.971, abs=1e-12)
+    # X_u's sign is lost with the rest of the first column: +0.033 does not close the gap
+    assert np.trace(ac.DELTA_FC4_AS_PRINTED) + 2 * 0.033 == pytest.approx(-0.905, abs=1e-12)
+    sp, _ = _upper_roots(ac.DELTA_FC4_AS_PRINTED)
     assert abs(sp - q["short period"]) / abs(q["short period"]) > 0.3
 
 

@@ -34,8 +34,10 @@ class ModesExplorer(Explorer):
     `flightlib.modes.free_response`; a response that grows past +-20 deg is drawn up to that
     point, marked there and the time it took is printed (a divergence shown as a divergence,
     not clipped into flat tops), and the roots' figures are listed below it. Lowering M_u
-    past M_u* = Z_u M_w/Z_w gives the tuck mode; raising M_w (moving the c.g. aft) makes the
-    short period aperiodic and then divergent; Z_w mainly sets the short-period damping.
+    past M_u* = Z_u M_w/Z_w gives the tuck mode; raising M_w (moving the c.g. aft) first makes
+    the phugoid a growing oscillation (near M_w = -6.4e-4), then the short period aperiodic
+    (near -1.3e-4), and later the growing pair splits into two growing real roots (near
+    1.0e-3); Z_w mainly sets the short-period damping.
     """
 
     controls = (
