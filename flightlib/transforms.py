@@ -117,8 +117,11 @@ def fourier_series_coefficients(x, t, n_max: int) -> FourierSeries:
     Notes
     -----
     The integral is the trapezoidal rule, which for a smooth periodic record sampled over
-    whole periods converges faster than any power of the step; for a record with jumps
-    (a square wave) the error is first order in the step.
+    whole periods converges faster than any power of the step. A jump costs an error first
+    order in the step, unless the jump falls on a sample that holds the mean of its two sides
+    (the ends of the interval count as such a sample, since the rule averages them): then,
+    as at a kink, the error is second order (Euler-Maclaurin; ``sign(t)`` sampled through
+    t = 0 is such a record).
 
     See Also
     --------

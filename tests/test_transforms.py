@@ -40,17 +40,33 @@ def test_series_line_frequencies_use_half_interval():
 
 def test_square_wave_coefficients_and_real_form():
     # Square wave sgn(t) on (-pi, pi): B_n = 4/(n pi) for odd n, A_n = 0 (2.3,12c-d).
-    # Jumps make the trapezoidal rule first order: with 20001 points the error is ~1e-4.
+    # The jump at t = 0 falls on a sample where sgn is 0, the mean of its two sides, and the
+    # rule averages the ends, so the error is second order: Euler-Maclaurin at the kinks of
+    # sgn(t) sin(nt) gives B_n an error -n h^2 / (3 pi) for odd n, none for even n. Allowed:
+    # the next term, n^3 h^4 / (180 pi) < 1e-14, and rounding (eps log2(N) 2 < 1e-14).
     t = np.linspace(-np.pi, np.pi, 20001)
+    h = t[1] - t[0]
     fs = tr.fourier_series_coefficients(np.sign(t), t, 7)
     A, B = fs.real_coefficients()
     n = np.arange(8)
     expected_B = np.where(n % 2 == 1, 4 / (np.pi * np.maximum(n, 1)), 0.0)
-    np.testing.assert_allclose(B, expected_B, atol=2e-4)
-    np.testing.assert_allclose(A, 0.0, atol=2e-4)
+    np.testing.assert_allclose(B - expected_B, np.where(n % 2 == 1, -n * h**2 / (3 * np.pi), 0.0),
+                               rtol=0, atol=2e-14)
+    np.testing.assert_allclose(A, 0.0, atol=2e-14)
     # (2.3,12b): C_{-n} = conj(C_n) for a real record, and amplitude 2|C_n| (2.3,12e).
     np.testing.assert_allclose(fs.C, np.conj(fs.C[::-1]), atol=1e-12)
     np.testing.assert_allclose(2 * np.abs(fs.C[8:]), np.hypot(A, B)[1:], atol=1e-12)
+
+
+def test_series_jump_on_a_sample_without_the_mean_is_first_order():
+    # The unit step 1(t) sampled with 1 at t = 0 (not the mean 1/2): the rule gives that sample
+    # weight h, so C_0 is off by (h/2)/(2T) = h/(4 pi), first order in the step, on top of
+    # rounding. The ends (0 and 1) are averaged to the mean and cost nothing.
+    for size in (2001, 4001):
+        t = np.linspace(-np.pi, np.pi, size)
+        fs = tr.fourier_series_coefficients((t >= 0).astype(float), t, 1)
+        h = t[1] - t[0]
+        assert fs.C[1].real - 0.5 == pytest.approx(h / (4 * np.pi), rel=1e-9)
 
 
 def test_series_synthesis_round_trip():
