@@ -164,7 +164,7 @@ def truth_filter(n_knots: int = 81) -> ShapingFilter:
     b0(h) = 1.8 + 7.2 exp(-((h - 8.6)/2.6)^2) [(m/s) km^-3/2],
 
     sampled at ``n_knots`` points and joined by cubic splines. Its scales are not the report's:
-    a1 and a0 are 15-40 times what Appendix III (a1 = .021, a0 = .00684) and Table 1 imply, so
+    a1 and a0 are 7 to 58.5 times what Appendix III (a1 = .021, a0 = .00684) and Table 1 imply, so
     its winds decorrelate over a few km rather than tens of km (chapter 6 shows what changes).
 
     Parameters
@@ -278,7 +278,7 @@ def step_transitions(filt: ShapingFilter, altitudes, *, rtol: float = 1e-10):
     return Phi, Q
 
 
-def _state_covariance(filt, h):
+def _state_covariance(filt, h, rtol=1e-10):
     """P(h) at the grid points, from P = 0 at the filter's first knot (white noise starts).
 
     P_k+1 = Phi_k P_k Phi_k^T + Q_k, where Phi_k and Q_k solve the differential Lyapunov
@@ -289,14 +289,15 @@ def _state_covariance(filt, h):
         raise ValueError(f"altitudes must start at or above the filter's first knot "
                          f"{start} km, got {h[0]}")
     grid = h if np.isclose(h[0], start) else np.concatenate([[start], h])
-    Phi, Q = step_transitions(filt, grid)
+    Phi, Q = step_transitions(filt, grid, rtol=rtol)
     P = np.zeros((grid.size, 2, 2))
     for k in range(grid.size - 1):
         P[k + 1] = Phi[k] @ P[k] @ Phi[k].T + Q[k]
     return P if grid is h else P[1:]
 
 
-def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False):
+def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False,
+                    rtol: float = 1e-10):
     """Variance sigma^2(h) = P11(h) of the filter output, from the differential Lyapunov
     equation P' = A P + P A^T + B B^T, P(0) = 0 (report section II.1).
 
@@ -307,6 +308,8 @@ def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False):
         Strictly increasing altitudes [km] at or above the filter's first knot.
     state : bool
         Return the whole state covariance P, shape (m, 2, 2), instead of P11.
+    rtol : float
+        Relative tolerance of the integration over each interval (`step_transitions`).
 
     Returns
     -------
@@ -329,7 +332,8 @@ def filter_variance(filt: ShapingFilter, altitudes, *, state: bool = False):
     as_shaping_filter(filt)
     h = as_altitudes(altitudes, min_size=2)
     state = as_flag(state, "state")
-    P = _state_covariance(filt, h)
+    rtol = as_scalar(rtol, "rtol", positive=True)
+    P = _state_covariance(filt, h, rtol)
     return P if state else P[:, 0, 0]
 
 

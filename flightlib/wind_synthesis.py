@@ -316,7 +316,7 @@ def _integrate_b2(h, a0, a1, p21, q, b1):
 
 def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
                                smooth_km: float | None = None, stable: bool = False,
-                               iterate: bool = False) -> Synthesis:
+                               iterate: bool = False, denominator=None) -> Synthesis:
     """The report's method 1 applied to a covariance matrix (section III.2, Appendix III).
 
     1. a1(h), a0(h): for each h, least squares over h1 < h of the covariance equation
@@ -343,6 +343,10 @@ def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
     iterate : bool
         Finish with the report's iteration on b0: Gauss-Newton on b0 so that the model
         variance (by the adjoint integral of g^2) fits the regression's P11.
+    denominator : pair of float, optional
+        Constants (a1 [1/km], a0 [1/km^2]), both positive, that replace step 1: the report's
+        method 2, whose orthonormal-function fit (`orthonormal_fit`) gives a constant a1, a0,
+        followed by the regressions of steps 2-3 for b1 and b0.
 
     Returns
     -------
@@ -374,8 +378,15 @@ def synthesize_from_covariance(covariance, altitudes, *, window_km: float = 3.0,
         v = _fill(v, ok)
         return v if smooth is None or smooth >= m else savgol_filter(v, smooth, 2, mode="interp")
 
+    if denominator is not None:
+        pair = as_array(denominator, "denominator", ndim=1)
+        if pair.size != 2 or not np.all(pair > 0):
+            raise ValueError(f"denominator must be a pair (a1, a0) of positive numbers, got "
+                             f"{denominator!r}")
     a1, a0, ok_a, D1 = _regress_denominator(C, dh, w)
     a1, a0 = smoothed(a1, ok_a), smoothed(a0, ok_a)
+    if denominator is not None:                 # method 2: the constant a1, a0 of its fit
+        a1, a0 = np.full(m, float(pair[0])), np.full(m, float(pair[1]))
     clipped = np.zeros(m, dtype=bool)
     if stable:
         floor1, floor0 = 0.1 * abs(np.median(a1)), 0.1 * abs(np.median(a0))

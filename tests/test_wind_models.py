@@ -8,7 +8,7 @@ from hypothesis import strategies as st
 
 from flightlib import wind_models as wm
 from flightlib import wind_synthesis as ws
-from tests.conftest import WIND_H as H
+from tests.helpers import WIND_H as H
 
 
 def constant_filter(a0=0.5, a1=1.2, b0=2.0, b1=0.7):
@@ -40,6 +40,9 @@ def test_constant_filter_reaches_the_stationary_variance():
     f = constant_filter()
     v = wm.filter_variance(f, np.linspace(0, 40, 81))
     assert v[-1] == pytest.approx((2.0**2 / 0.5 + 0.7**2) / (2 * 1.2), rel=1e-8)
+    # A looser integrator tolerance moves the result by about that tolerance, no more.
+    v6 = wm.filter_variance(f, np.linspace(0, 40, 81), rtol=1e-6)
+    assert v6[-1] == pytest.approx(v[-1], rel=1e-4)
 
 
 def test_covariance_equation_holds_below_the_diagonal(wind_truth):
@@ -109,6 +112,8 @@ def test_mismatched_shapes_are_refused():
 def test_other_bad_arguments():
     with pytest.raises(TypeError, match="filter"):
         wm.filter_variance("truth", H)
+    with pytest.raises(ValueError, match="rtol"):
+        wm.filter_variance(wm.truth_filter(), H, rtol=-1e-8)
     with pytest.raises(ValueError, match="n"):
         wm.simulate_profiles(wm.truth_filter(), H, 0)
     with pytest.raises(ValueError, match="altitudes"):

@@ -6,8 +6,8 @@ import pytest
 
 from flightlib import wind_models as wm
 from flightlib import wind_synthesis as ws
-from tests.conftest import WIND_H as H
-from tests.conftest import WIND_INTERIOR as INTERIOR
+from tests.helpers import WIND_H as H
+from tests.helpers import WIND_INTERIOR as INTERIOR
 
 
 def test_ensemble_statistics_by_hand():
@@ -28,6 +28,21 @@ def test_synthesis_on_the_exact_covariance_recovers_the_truth(wind_truth):
     for k in ("a0", "a1", "b0", "b1"):
         assert np.max(np.abs(got[k] / want[k] - 1)) < 1e-3, k
     assert np.allclose(syn.b1_squared[INTERIOR], want["b1"] ** 2, rtol=1e-3)
+
+
+def test_method_2_second_stage_with_the_true_constant_denominator():
+    # A filter with constant a1, a0: given those constants (method 2's first stage exact),
+    # the regressions of steps 2-3 must return b1 and b0 as method 1 does (same 1e-3).
+    k = np.linspace(0.0, 20.0, 81)
+    f = wm.ShapingFilter(k, np.full(k.size, 0.3), np.full(k.size, 0.9),
+                         1.8 + 7.2 * np.exp(-(((k - 8.6) / 2.6) ** 2)),
+                         3 + 6 * np.exp(-(((k - 9) / 3) ** 2)))
+    C = wm.filter_covariance(f, H)
+    syn = ws.synthesize_from_covariance(C, H, denominator=(0.9, 0.3))
+    got, want = syn.filter.coefficients(H[INTERIOR]), f.coefficients(H[INTERIOR])
+    assert np.all(got["a1"] == 0.9) and np.all(got["a0"] == 0.3)
+    for key in ("b0", "b1"):
+        assert np.max(np.abs(got[key] / want[key] - 1)) < 1e-3, key
 
 
 def test_synthesis_error_shrinks_from_200_to_600_soundings():
@@ -108,6 +123,10 @@ def test_bad_arguments_are_refused():
         ws.ensemble_statistics(np.zeros((5, 4)), [0.0, 1.0, 2.0])
     with pytest.raises(ValueError, match="covariance"):
         ws.synthesize_from_covariance(np.eye(5), H)
+    with pytest.raises(ValueError, match="denominator"):
+        ws.synthesize_from_covariance(np.eye(H.size), H, denominator=(0.9, -0.3))
+    with pytest.raises(ValueError, match="denominator"):
+        ws.synthesize_from_covariance(np.eye(H.size), H, denominator=(0.9, 0.3, 1.0))
     with pytest.raises(ValueError, match="profiles"):
         ws.synthesize_shaping_filter(np.zeros((2, H.size)), H)
     with pytest.raises(ValueError, match="window_km"):
