@@ -1,27 +1,38 @@
-"""Chapter 5 benchmark: the rms normal force of a propeller in isotropic turbulence to 1 %.
+"""Chapter 5 benchmark: the rms normal force of a propeller in isotropic turbulence, one accuracy.
 
 A user who wants the rms loads can take Barlow's series, the time-averaged load spectrum of
 `flightlib.propeller.disk_load_spectrum` (its variance comes from the wave-number integral
 directly), or simulate: sample an isotropic gust field, sweep the blades through it in the time
-domain (`simulate_gust_response`, eq. (57)) and average. The script times both at the accuracy
-the user asks for, 1 % in the rms of Z (2 % in its variance), for the generic three-blade
-propeller, sigma = 3 m/s, L_u = 15 m:
+domain (`simulate_gust_response`, eq. (57)) and average. The script times both at one stated
+accuracy, **1 % in the rms of Z with 95 % confidence, bias included**, for the chapter's model
+(the generic three-blade propeller with quasi-static sections, `sears="none"`; the per-line
+Sears factor has no time-domain counterpart, so no Monte Carlo can be run for it), sigma = 3
+m/s, L_u = 15 m:
 
-* series: one call on a fresh propeller (its disk integrals included), quasi-static, and for
-  comparison with the per-line Sears factor, whose disk integrals depend on frequency;
-* Monte Carlo, plain: each record is an independent field of 64 random Fourier modes (|k| from
-  E(k), Gaussian amplitudes), swept over one revolution (64 instants); the variance is the mean
-  of the records' mean squares, its standard error the records' scatter / sqrt(n). The script
-  runs a fixed number of records and extrapolates, with standard error ~ 1/sqrt(n), the time to
-  reach 2 %;
-* Monte Carlo, variance-reduced (the chapter's check): one random mode per sample, whose mean
-  square over a revolution is exact, so only the mode sampling scatters.
+* series: one call on a fresh propeller (its disk integrals included); its own error is shown
+  by the change when the number of lines kept is doubled (p_max 18, the default at f = 0, to 36);
+* Monte Carlo: one random Fourier mode per sample (|k| from E(k) up to K_MAX, direction uniform,
+  velocity uniform in the plane normal to k), whose mean square over one revolution is exact
+  when no pair of its lines aliases: lines p (multiples of B = 3) reach |p| ~ 2 pi k_a + 27, and
+  a mean over n_t equally spaced instants confuses lines whose difference is a multiple of
+  lcm(3, n_t), so n_t is chosen per band of |k| with lcm(3, n_t) above twice the largest line;
+  the radial nodes grow with |k| likewise. The resolution error is then estimated by doubling
+  both on a subsample, and the modes above K_MAX are bounded by their energy share times the
+  response per unit energy of the top band (an assumption, stated with the numbers: that
+  response falls from band to band). The control variate is the point approximation of each
+  mode (its exact mean is the point-approximation variance of `point_load_spectrum`), with its
+  coefficient from a pilot run; the pilot and the subsample count in the Monte Carlo's time. The
+  pilot sizes the main run, and the main run is extended (same random stream) while its own
+  standard error leaves the 95 % bound above the target.
 
-Prints the times and their ratios; asserts nothing.
+Prints the times, the ratio, and the Monte Carlo's achieved error against the target and
+against its own 95 % bound; asserts nothing. It also prints the costs that the
+`disk_load_spectrum` docstring refers to (per-line against the other Sears modes).
 """
 
 from __future__ import annotations
 
+import math
 import time
 
 import numpy as np
@@ -32,51 +43,40 @@ from flightlib.explorers.propeller import PropellerGustExplorer
 from flightlib.turbulence import random_fourier_modes
 
 SIGMA, SCALE = 3.0, 15.0          # m/s, m
-TARGET = 0.02                     # relative standard error of the variance: 1 % in the rms
+RMS_TARGET = 0.01                 # 1 % in the rms ...
+Z95 = 1.96                        # ... with 95 % confidence (normal quantile)
+K_MAX = 60.0                      # largest wave number sampled [cycles per radius]
+# bands of |k| [cycles/R]: upper edge, radial nodes, instants (lcm(3, n_t) > 2 (2 pi k + 27))
+BANDS = ((1.0, 24, 32), (10.0, 48, 64), (K_MAX, 160, 272))
+BLOCK = 400                       # modes per simulate_gust_response call
 
 
-def _mode_sampler(prop, rng, k_max=10.0):
-    """Draw isotropic Fourier modes: |k| from E(k) below k_max [cycles/R], direction uniform,
-    velocity direction uniform in the plane normal to k; and the energy share kept."""
-    sig, ell = SIGMA / prop.tip_speed, SCALE / prop.radius
-    kept = random_fourier_modes(1, sig, ell, k_max, 0).energy_fraction
-
-    def draw(n):
-        modes = random_fourier_modes(n, sig, ell, k_max, rng)
-        return modes.wavevector, modes.direction
-
-    return draw, sig, kept
+def _band_of(kmag):
+    return np.searchsorted([b[0] for b in BANDS], kmag, side="left").clip(0, len(BANDS) - 1)
 
 
-def plain_monte_carlo(prop, rng, n_records, n_modes=64, n_t=64):
-    """Mean square of Z over records of independent sampled fields: (estimate, std error)."""
-    draw, sig, kept = _mode_sampler(prop, rng)
-    t1 = 2 * np.pi * np.arange(n_t) / n_t
-    means = np.empty(n_records)
-    for i in range(n_records):
-        k, e = draw(n_modes)
-        # complex Gaussian amplitudes, E|amp|^2 = 6 sigma^2 / n_modes: the real part of the sum
-        # has variance sigma^2 in each component (|e_i|^2 averages 1/3, Re halves)
-        amp = (rng.standard_normal(n_modes) + 1j * rng.standard_normal(n_modes)) \
-            * np.sqrt(3 * sig**2 * kept / n_modes)
-        start = rng.uniform(0, 2 * np.pi)              # the record starts at a random azimuth
-        z = np.zeros(n_t)
-        for m in range(n_modes):
-            z += np.real(amp[m] * np.einsum("jt,j->t", pr.simulate_gust_response(
-                prop, k[m], 0.0, start + t1)[2], e[m]))
-        means[i] = np.mean(z**2)
-    return means.mean(), means.std() / np.sqrt(n_records)
-
-
-def reduced_monte_carlo(prop, rng, n_modes):
-    """The chapter's estimator: one mode per sample, its mean square over a revolution."""
-    draw, sig, kept = _mode_sampler(prop, rng)
-    theta = 2 * np.pi * np.arange(192) / 192
-    k, e = draw(n_modes)
-    terms = np.array([0.5 * 6 * sig**2 * kept * np.mean(np.abs(np.einsum(
-        "jt,j->t", pr.simulate_gust_response(prop, k[n], 0.0, theta)[2], e[n])) ** 2)
-        for n in range(n_modes)])
-    return terms.mean(), terms.std() / np.sqrt(n_modes)
+def mode_terms(prop, modes, index, refine=1):
+    """Per-mode contributions to the variance of Z (their mean estimates it) for the modes
+    ``index``, each band at its resolution times ``refine``; and the point approximation's."""
+    sig = SIGMA / prop.tip_speed
+    scale = 3 * sig**2 * modes.energy_fraction       # a real mode: mean square 3 sigma^2 fr |z|^2
+    kmag = np.linalg.norm(modes.wavevector[index], axis=1)
+    band = _band_of(kmag)
+    terms = np.empty(index.size)
+    for b, (_, n_r, n_t) in enumerate(BANDS):
+        sel = np.flatnonzero(band == b)
+        if sel.size == 0:
+            continue
+        p_b = prop.replace(n_radial=min(400, n_r * refine))
+        t1 = 2 * np.pi * np.arange(n_t * refine) / (n_t * refine)
+        for i in range(0, sel.size, BLOCK):
+            rows = index[sel[i:i + BLOCK]]
+            z = np.einsum("njt,nj->nt", pr.simulate_gust_response(
+                p_b, modes.wavevector[rows], 0.0, t1)[:, 2], modes.direction[rows])
+            terms[sel[i:i + BLOCK]] = scale * np.mean(np.abs(z) ** 2, -1)
+    A_Z = pr.point_lines(prop)[1][2, :, 0]                # B = 3, axial flight: the p = 0 line
+    control = scale * np.abs(modes.direction[index] @ A_Z) ** 2
+    return terms, control, kmag
 
 
 def _cpu(fn):
@@ -86,41 +86,99 @@ def _cpu(fn):
 
 
 def main():
-    base = pr.generic_three_blade(sears="none")
-    print(f"rms normal force Z, sigma = {SIGMA} m/s, L_u = {SCALE} m, to 1 % "
-          f"(variance to {100 * TARGET:.0f} %); CPU seconds")
-    t_series, S = _cpu(lambda: pr.disk_load_spectrum(base.replace(), [0.0], sigma=SIGMA,
+    prop = pr.generic_three_blade(sears="none")
+    sig, ell = SIGMA / prop.tip_speed, SCALE / prop.radius
+    print(f"rms normal force Z, sigma = {SIGMA} m/s, L_u = {SCALE} m, quasi-static sections; "
+          f"target {100 * RMS_TARGET:.0f} % in rms with 95 % confidence, bias included; "
+          "CPU seconds")
+    t_series, S = _cpu(lambda: pr.disk_load_spectrum(prop.replace(), [0.0], sigma=SIGMA,
                                                      scale=SCALE))
     var = S.variance[2]
-    print(f"  series (disk_load_spectrum, fresh propeller): {t_series:8.3f} s   "
-          f"rms Z / T = {100 * S.rms_fraction[2]:.3f} %")
-    t_pl, S_pl = _cpu(lambda: pr.disk_load_spectrum(base.replace(sears="per-line"), [0.0],
-                                                    sigma=SIGMA, scale=SCALE))
-    print(f"  series with the per-line Sears factor (no Monte Carlo counterpart: the blade sweep "
-          f"is quasi-static): {t_pl:8.3f} s   rms Z / T = {100 * S_pl.rms_fraction[2]:.3f} %")
-    rng = np.random.default_rng(1)
-    n_rec = 40
-    t_plain, (mean, se) = _cpu(lambda: plain_monte_carlo(base, rng, n_rec))
-    need = n_rec * (se / mean / TARGET) ** 2
-    t_need = t_plain * need / n_rec
-    print(f"  plain Monte Carlo: {n_rec} records in {t_plain:.2f} s give variance "
-          f"{mean / var:.3f} x series +- {100 * se / mean:.1f} %; 2 % needs ~{need:.0f} records, "
-          f"~{t_need:.0f} s (extrapolated)")
-    n_red = 300
-    t_red, (mean_r, se_r) = _cpu(lambda: reduced_monte_carlo(base, rng, n_red))
-    need_r = n_red * (se_r / mean_r / TARGET) ** 2
-    t_need_r = t_red * need_r / n_red
-    print(f"  variance-reduced Monte Carlo: {n_red} modes in {t_red:.2f} s give variance "
-          f"{mean_r / var:.3f} x series +- {100 * se_r / mean_r:.1f} %; 2 % needs "
-          f"~{need_r:.0f} modes, ~{t_need_r:.1f} s (extrapolated)")
-    print(f"  time ratio at 1 % in rms: plain Monte Carlo / series = {t_need / t_series:.0f}, "
-          f"variance-reduced Monte Carlo / series = {t_need_r / t_series:.0f}")
+    S2 = pr.disk_load_spectrum(prop, [0.0], sigma=SIGMA, scale=SCALE, p_max=36)
+    print(f"  series (disk_load_spectrum, fresh propeller): {t_series:.3f} s, rms Z / T = "
+          f"{100 * S.rms_fraction[2]:.3f} %; twice the lines (p_max 18 -> 36) changes the rms by "
+          f"{abs(np.sqrt(S2.variance[2] / var) - 1):.1e}")
+    point_var = pr.point_load_spectrum(prop, [0.0], sigma=SIGMA, scale=SCALE).variance[2]
+
+    t0 = time.process_time()                  # the Monte Carlo's clock: pilot and checks too
+    # pilot: the scatter per mode and the control variate's coefficient
+    n_pilot = 2000
+    pilot = random_fourier_modes(n_pilot, sig, ell, K_MAX, np.random.default_rng(1))
+    terms, control, kmag = mode_terms(prop, pilot, np.arange(n_pilot))
+    mean_c = pilot.energy_fraction * point_var    # exact mean of the control (E[e e^T] = I / 3)
+    beta = np.cov(terms, control)[0, 1] / control.var(ddof=1)
+    cv_plain = terms.std() / terms.mean()
+    cv = (terms - beta * control).std() / terms.mean()
+    # resolution error: every pilot mode with |k| >= 1 and 300 of the others, refined twice
+    low = np.flatnonzero(kmag < BANDS[0][0])
+    sub = np.concatenate([np.flatnonzero(kmag >= BANDS[0][0]), low[:300]])
+    fine = mode_terms(prop, pilot, sub, refine=2)[0]
+    diff = fine - terms[sub]
+    w_sub = np.where(kmag[sub] >= BANDS[0][0], 1.0, low.size / 300)   # weight back to the pilot
+    res = np.sum(w_sub * diff) / n_pilot / terms.mean()
+    res_se = np.sqrt(np.sum((w_sub * diff) ** 2)) / n_pilot / terms.mean()
+    # modes above K_MAX: energy share times the top band's response per unit energy
+    band = _band_of(kmag)
+    per_energy = [terms[band == b].mean() / terms.mean() if np.any(band == b) else np.nan
+                  for b in range(len(BANDS))]
+    trunc = (1 - pilot.energy_fraction) / pilot.energy_fraction * per_energy[-1]
+    bias_rms = 0.5 * (trunc + abs(res) + Z95 * res_se)
+    print(f"  Monte Carlo pilot, {n_pilot} modes: response per unit energy by band of |k| "
+          f"(<1, 1-10, 10-{K_MAX:.0f} cycles/R) / mean: {np.round(per_energy, 4).tolist()}")
+    print(f"    resolution doubled on {sub.size} modes: variance changes by {100 * res:+.4f} % "
+          f"(s.e. {100 * res_se:.4f} %); energy above K_MAX {100 * (1 - pilot.energy_fraction):.3f}"
+          f" %, times the top band's response: {100 * trunc:.4f} % of the variance; bias bound "
+          f"{100 * bias_rms:.3f} % in rms")
+    se_var_target = 2 * (RMS_TARGET - bias_rms) / Z95   # |bias| + 1.96 se_rms <= 1 % in rms
+    n_need = int(np.ceil((cv / se_var_target) ** 2))
+    print(f"    one mode's relative scatter {cv_plain:.3f}, with the point-approximation control "
+          f"variate {cv:.3f} (coefficient {beta:.3f}; the control's pilot mean / its exact mean "
+          f"{control.mean() / mean_c:.3f}); the target needs a variance standard error "
+          f"of {100 * se_var_target:.3f} %, i.e. {n_need} modes")
+
+    # the main run; if its own standard error says the pilot's scatter was too low, more modes
+    # are drawn from the same stream until the 95 % bound meets the target (the run is sized on
+    # its standard error alone, never on its distance from the series)
+    rng = np.random.default_rng(2)
+    y = np.empty(0)
+    while True:
+        more = random_fourier_modes(n_need - y.size, sig, ell, K_MAX, rng)
+        t_n, c_n, _ = mode_terms(prop, more, np.arange(more.wavevector.shape[0]))
+        y = np.concatenate([y, t_n - beta * (c_n - more.energy_fraction * point_var)])
+        mean, se = y.mean(), y.std() / math.sqrt(y.size)
+        bound = bias_rms + Z95 * 0.5 * se / mean
+        if bound <= RMS_TARGET:
+            break
+        n_need = int(np.ceil(y.size * (Z95 * 0.5 * se / mean / (RMS_TARGET - bias_rms)) ** 2))
+    t_mc = time.process_time() - t0
+    rms_err = math.sqrt(mean / var) - 1
+    verdict = "within" if abs(rms_err) <= RMS_TARGET else "over"
+    print(f"  Monte Carlo, {y.size} modes (pilot and resolution check included) in {t_mc:.2f} "
+          f"s: rms Z = {1 + rms_err:.4f} x series; achieved error {100 * abs(rms_err):.2f} % "
+          f"against the {100 * RMS_TARGET:.0f} % target ({verdict}"
+          f"; {rms_err / (0.5 * se / mean):+.1f} standard errors); its 95 % bound with the bias "
+          f"{100 * bound:.2f} %")
+    print(f"  time ratio at {100 * RMS_TARGET:.0f} % in rms (95 %, bias included): "
+          f"Monte Carlo / series = {t_mc / t_series:.1f}")
+
+    # the costs the disk_load_spectrum docstring points to: per-line recomputes the disk
+    # integrals at every frequency, the other modes once per propeller and set of lines
+    f41 = np.linspace(0.0, 10.0, 41)
+    line = {}
+    for mode in ("none", "per-line"):
+        fresh = pr.generic_three_blade(sears=mode)
+        first, _ = _cpu(lambda p=fresh: pr.disk_load_spectrum(p, f41, sigma=SIGMA, scale=SCALE))
+        again, _ = _cpu(lambda p=fresh: pr.disk_load_spectrum(p, f41, sigma=SIGMA, scale=SCALE))
+        line[mode] = f"{first:.2f} s first call, {again:.2f} s repeated"
+    print(f"disk_load_spectrum, 41 frequencies, CPU: quasi-static {line['none']}; per-line "
+          f"{line['per-line']}")
+
     # corners(3) is timed for every explorer by benchmarks/run.py; here, a slider drag
     explorer = PropellerGustExplorer()
     drag = [{"J": float(j)} for j in np.linspace(0.3, 1.5, 25)]
     print(explorer_updates(explorer, drag).line(
         "PropellerGustExplorer update (compute + redraw), a drag of the advance-ratio slider"))
-    t_lines, _ = best_of(lambda: pr.propeller_transfer_lines(base, [0.05, 2.0, 0.0], 0.3))
+    t_lines, _ = best_of(lambda: pr.propeller_transfer_lines(prop, [0.05, 2.0, 0.0], 0.3))
     print(f"one wave's lines by the series, eq. (75): {1e3 * t_lines:.2f} ms (wall)")
 
 

@@ -71,6 +71,30 @@ def blade_sum(p, blades) -> np.ndarray:
 
 # ---------------------------------------------------------------- geometry --------------------
 
+class _PropellerCache:
+    """What a (frozen) `Propeller` computes once and keeps: its blade state, the lift and drag
+    harmonics of its kernel per number of azimuth samples, and its disk integrals per set of
+    lines. Each value is built on the first request by the function passed in."""
+
+    __slots__ = ("state", "_split", "_disk")
+
+    def __init__(self):
+        self.state = None                 # BladeState, set by blade_state
+        self._split = {}                  # n_theta -> (l, shifts, h_lift, h_drag)
+        self._disk = {}                   # tuple of line numbers p -> disk integrals
+
+    def split_harmonics(self, n_theta, build):
+        if n_theta not in self._split:
+            self._split[n_theta] = build()
+        return self._split[n_theta]
+
+    def disk_integrals(self, P, build):
+        key = tuple(int(x) for x in P)
+        if key not in self._disk:
+            self._disk[key] = build()
+        return self._disk[key]
+
+
 def _table(values, name):
     arr = as_array(values, name, ndim=1, min_size=2)
     arr = arr.copy()
@@ -106,11 +130,14 @@ class Propeller:
     sears : {"modulus", "none", "per-line"}
         Unsteady factor on the lift part (the a-terms) of the perturbations. ``"modulus"``
         (default): |S(k_r)| at one cycle per revolution, k_r = sigma / (2 V_0), on every line
-        alike, Barlow's "Sears function factor based on the rotational speed" (abstract).
-        ``"none"``: quasi-static sections. ``"per-line"``: the complex S at each line's own
-        reduced frequency, k = (f_eff + n) sigma / (2 V_0) for the Bessel term n (the frequency
-        at which the blade element meets that part of the gust); it keeps H(-f) = H*(f)
-        because S(-k) = conj S(k), and is applied in the frequency domain only
+        alike: this book's reading of Barlow's "Sears function factor based on the rotational
+        speed" (abstract; the excerpt gives no formula for it).
+        ``"none"``: quasi-static sections. ``"per-line"``: the complex S at the frequency of
+        each azimuth harmonic of the section's upwash, k = (f_eff + n + m) sigma / (2 V_0) for
+        the Bessel term n of the gust and the harmonic m of the upwash projection (m = 0 for
+        the axial component u, m = +-1 for v sin(theta) - w cos(theta) on the hub frame); it
+        keeps H(-f) = H*(f) because S(-k) = conj S(k), and is applied in the frequency domain
+        only
         (`propeller_transfer_lines`, `point_lines`, `point_load_spectrum`,
         `disk_load_spectrum`), so
         `perturbation_matrix` and `simulate_gust_response` are quasi-static in this mode.
@@ -131,7 +158,8 @@ class Propeller:
     sears: str = "modulus"
     n_radial: int = 24
     _nodes: tuple = field(init=False, repr=False)
-    _cache: dict = field(init=False, repr=False, default_factory=dict)
+    _cache: _PropellerCache = field(init=False, repr=False, compare=False,
+                                    default_factory=_PropellerCache)
 
     def __post_init__(self):
         set_ = object.__setattr__
@@ -188,7 +216,8 @@ def generic_three_blade(**changes) -> Propeller:
     """The chapter's substitute propeller (NOT Barlow's Yaggy-Rogallo propeller).
 
     Three blades, R = 1.5 m, hub cut-off eta = 0.2, chord ratio tapering linearly from 0.08 at
-    the hub to 0.05 at the tip (solidity B c_mean / (pi R) = 0.062), helical twist
+    the hub to 0.05 at the tip (solidity, blade area over disk area B integral c dr / (pi R^2),
+    0.050; B c(0.75 R) / (pi R) = 0.057), helical twist
     beta = atan(lambda_d / eta) + 4 deg for a design advance ratio lambda_d = 0.25
     (J_d = 0.785), so that every section meets the design flow at 4 deg (plus the induced
     inflow); a = 0.9 x 2 pi, c_D0 = 0.01, Omega R = 200 m/s. Keyword arguments override fields.
@@ -263,8 +292,8 @@ def blade_state(prop: Propeller) -> BladeState:
         return B * _element_forces(a, cd, sigma, beta, l0, eta)[0] - 4 * np.pi * eta * (
             l0 - lam_a) * np.sqrt(l0**2 + lam_e2)
 
-    if "state" in prop._cache:
-        return prop._cache["state"]
+    if prop._cache.state is not None:
+        return prop._cache.state
     lo = np.full_like(eta, 0.5 * lam_a)
     hi = np.full_like(eta, lam_a + 1.0)
     if np.any(g(lo) < 0):
@@ -280,7 +309,7 @@ def blade_state(prop: Propeller) -> BladeState:
         d = 1e-7 * (1.0 + lam0)
         lam0 = lam0 - 2 * d * g(lam0) / (g(lam0 + d) - g(lam0 - d))
     state = BladeState(eta, wq, sigma, beta, lam0, lam0 - lam_a)
-    prop._cache["state"] = state              # the propeller is frozen: solve once
+    prop._cache.state = state                 # the propeller is frozen: solve once
     return state
 
 
@@ -348,6 +377,17 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     which = as_choice(frame, "frame", ("wind", "hub"))
     part = as_choice(part, "part", ("total", "lift", "drag"))
     st = blade_state(prop) if state is None else state
+    eta, s, c, (Fu, Fn, Xu, Xn) = _section_derivatives(prop, st, th, part)
+    h = _assemble(eta, s, c, np.stack(np.broadcast_arrays(Fu, s * Fn, -c * Fn)),
+                  np.stack(np.broadcast_arrays(Xu, s * Xn, -c * Xn)))
+    if which == "wind":
+        h = np.einsum("rinq,ij->rjnq", h, transform_T(prop.alpha_T))
+    return h
+
+
+def _section_derivatives(prop, st, th, part):
+    """eta, sin, cos (shapes (n_eta, 1), (1, n_theta)) and the section derivatives F'_u,
+    F_nu, X'_u, X_nu of `perturbation_matrix` (the a-terms, the c_D-terms or both)."""
     eta = st.eta[:, None]
     sig, beta, lam = st.sigma[:, None], st.beta[:, None], st.lam0[:, None]
     s, c = np.sin(th)[None, :], np.cos(th)[None, :]
@@ -362,12 +402,35 @@ def perturbation_matrix(prop: Propeller, theta, *, frame: str = "wind",
     Fn = half * (a * (lam**2 + al * lam * nu) + cd * (lam**2 + 2 * nu**2))
     Xu = half * (a * (nu**2 - al * lam * nu) + cd * (2 * lam**2 + nu**2))
     Xn = half * (a * (lam * nu + al * (lam**2 + 2 * nu**2)) - cd * lam * nu)
-    Fp = np.stack(np.broadcast_arrays(Fu, s * Fn, -c * Fn))       # (3, n_eta, n_theta)
-    Xp = np.stack(np.broadcast_arrays(Xu, s * Xn, -c * Xn))
-    h = np.stack([Xp, Fp * s, -Fp * c, -eta * Fp, eta * Xp * s, -eta * Xp * c])
-    if which == "wind":
-        h = np.einsum("rinq,ij->rjnq", h, transform_T(prop.alpha_T))
-    return h
+    return eta, s, c, (Fu, Fn, Xu, Xn)
+
+
+def _assemble(eta, s, c, Fp, Xp):
+    """Hub-frame loads (6, 3, n_eta, n_theta) from F' and X' per input, (3, n_eta, n_theta)."""
+    return np.stack([Xp, Fp * s, -Fp * c, -eta * Fp, eta * Xp * s, -eta * Xp * c])
+
+
+# the upwash of the section from a hub-frame input: delta lambda = -u, delta nu = v sin(theta)
+# - w cos(theta); its azimuth harmonics m (coefficients of exp(j m theta)) per input (u, v, w)
+_UPWASH_SHIFTS = (-1, 0, 1)
+_NU_PROJECTION = {-1: (0.0, 0.5j, -0.5), 0: (0.0, 0.0, 0.0), 1: (0.0, -0.5j, -0.5)}
+
+
+def _lift_pieces(prop, theta, state):
+    """The wind-frame lift part of the kernel split by the harmonic m of the section's upwash:
+    shape (3, 6, 3, n_eta, n_theta) for m = -1, 0, 1; the pieces add up to the lift part, and
+    piece m responds to a gust term met at frequency f at the frequency f + m."""
+    eta, s, c, (Fu, Fn, Xu, Xn) = _section_derivatives(prop, state, theta, "lift")
+    e = np.exp(1j * theta)[None, :]
+    out = []
+    for m in _UPWASH_SHIFTS:
+        lam_part = np.array([1.0 if m == 0 else 0.0, 0.0, 0.0])[:, None, None]
+        nu_part = np.array(_NU_PROJECTION[m])[:, None, None] * e**m
+        Fp = Fu * lam_part + Fn * nu_part                              # (3, n_eta, n_theta)
+        Xp = Xu * lam_part + Xn * nu_part
+        h = _assemble(eta, s, c, Fp, Xp)
+        out.append(np.einsum("rinq,ij->rjnq", h, transform_T(prop.alpha_T)))
+    return np.stack(out)
 
 
 def azimuth_harmonics(prop: Propeller, *, n_theta: int = 64, state=None, part: str = "total"):
@@ -496,10 +559,10 @@ def propeller_transfer_lines(prop: Propeller, wavenumber, f_i=0.0, *, p_max=None
     harmonics : tuple, optional
         Precomputed ``azimuth_harmonics(prop, n_theta=...)``.
 
-    With ``sears="per-line"`` the lift part of h^l in the term n is multiplied by
-    S((f_eff + n) sigma / 2 V_0), the Sears function at the frequency at which the element
-    meets that part of the gust (V_0 the azimuth-mean section speed); the drag part is
-    quasi-static.
+    With ``sears="per-line"`` the lift part of h^l is split by the harmonic m of the section's
+    upwash (m = 0 for u, m = +-1 for the projection of v and w), and its term n is multiplied
+    by S((f_eff + n + m) sigma / 2 V_0), the Sears function at the frequency of that harmonic
+    of the upwash (V_0 the azimuth-mean section speed); the drag part is quasi-static.
 
     Returns
     -------
@@ -524,7 +587,7 @@ def propeller_transfer_lines(prop: Propeller, wavenumber, f_i=0.0, *, p_max=None
         raise ValueError("harmonics must be None with sears='per-line' (the lift and drag "
                          "parts are needed separately)")
     if per_line:
-        l, h_lift, h = _split_harmonics(prop, n_theta)
+        l, shifts, h_lift, h = _split_harmonics(prop, n_theta)
     elif harmonics is None:
         l, h = azimuth_harmonics(prop, n_theta=n_theta)
     else:
@@ -549,13 +612,15 @@ def propeller_transfer_lines(prop: Propeller, wavenumber, f_i=0.0, *, p_max=None
     G = (1j ** (n % 4))[..., None] * np.exp(-1j * n * theta_k)[..., None] * J * wq
     f_eff = 2 * np.pi * k[0] * prop.advance_ratio + f_i
     A = B * np.einsum("rjlq,plq->rjp", h, G)
-    if per_line:         # the element meets the Bessel term n at the frequency f_eff + n
-        S = sears(_reduced_frequency(prop, f_eff + n))                      # (n_p, n_l, n_eta)
-        A = A + B * np.einsum("rjlq,plq->rjp", h_lift, G * S)
+    if per_line:         # the upwash harmonic m of the Bessel term n: frequency f_eff + n + m
+        for m, h_m in zip(shifts, h_lift, strict=True):
+            S = sears(_reduced_frequency(prop, f_eff + n + m))              # (n_p, n_l, n_eta)
+            A = A + B * np.einsum("rjlq,plq->rjp", h_m, G * S)
     return TransferLines(p, f_eff + p, A, float(f_eff), float(k_a), float(theta_k))
 
 
-def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarray:
+def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1, *,
+                           blade=None) -> np.ndarray:
     """Time-domain loads of the B blades sweeping a sinusoidal gust field, Barlow eq. (57).
 
     Each blade element is evaluated where it actually is, r'_m = (lambda theta_1 + eta sin
@@ -574,6 +639,9 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
         [shaft orders].
     theta1 : array_like
         Dimensionless times Omega t [rad].
+    blade : int, optional
+        Barlow's blade index m (1..B): the loads of that blade alone, which keeps the inflow of
+        the B-blade disk; default, the sum over all blades.
 
     Returns
     -------
@@ -599,13 +667,15 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
                          f"shape (n, 3); got shape {k.shape}")
     f_i = as_scalar(f_i, "f_i")
     t1 = np.atleast_1d(as_array(theta1, "theta1", ndim=(0, 1)))
+    swept = range(prop.blades) if blade is None else \
+        [as_int(blade, "blade", low=1, high=prop.blades) - 1]
     st = blade_state(prop)
     eta, wq = st.eta[:, None], st.weight
     sa, ca = math.sin(prop.alpha_T), math.cos(prop.alpha_T)
     stack = np.atleast_2d(k)                                             # (n, 3)
     out = np.zeros((stack.shape[0], 18, t1.size), dtype=complex)
     kx, ky, kz = (stack[:, i, None, None] for i in range(3))
-    for m in range(prop.blades):
+    for m in swept:
         th = t1 + 2 * np.pi * m / prop.blades
         h = perturbation_matrix(prop, th, state=st)                     # (6, 3, n_eta, n_t)
         x = prop.advance_ratio * t1[None, :] + eta * np.sin(th) * sa
@@ -621,12 +691,15 @@ def simulate_gust_response(prop: Propeller, wavenumber, f_i, theta1) -> np.ndarr
     return out if k.ndim == 2 else out[0]
 
 
-def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: int = 256):
+def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: int = 256,
+                          blade=None):
     """Line amplitudes from `simulate_gust_response` on a periodic grid of one revolution.
 
     The loads times exp(-j f_eff theta_1) repeat every revolution, so an FFT over
     ``n_samples`` equally spaced theta_1 in [0, 2 pi) returns every line p exactly (no
-    leakage) provided |p| < n_samples / 2 covers the lines present.
+    leakage) provided |p| < n_samples / 2 covers the lines present. ``blade`` (1..B) takes
+    one blade's loads alone, as in `simulate_gust_response`; one blade has a line at every
+    integer p, the B-blade sum only at multiples of B.
 
     Returns
     -------
@@ -644,30 +717,38 @@ def lines_from_simulation(prop: Propeller, wavenumber, f_i=0.0, *, n_samples: in
     t1 = 2 * np.pi * np.arange(n) / n
     f_eff = 2 * np.pi * as_array(wavenumber, "wavenumber", ndim=1)[0] * prop.advance_ratio \
         + as_scalar(f_i, "f_i")
-    z = simulate_gust_response(prop, wavenumber, f_i, t1) * np.exp(-1j * f_eff * t1)
+    z = simulate_gust_response(prop, wavenumber, f_i, t1, blade=blade) \
+        * np.exp(-1j * f_eff * t1)
     return np.rint(np.fft.fftfreq(n, 1.0 / n)).astype(int), np.fft.fft(z, axis=-1) / n
 
 
 def _split_harmonics(prop, n_theta=64):
-    """Azimuth harmonics of the quasi-static kernel's lift and drag parts on one set of l.
+    """Azimuth harmonics of the quasi-static kernel's lift part, split by the harmonic m of
+    the section's upwash (`_lift_pieces`), and of its drag part, on one set of l.
 
-    They depend on the propeller alone (a frozen object), not on the wave, so they are kept
-    in its cache with its blade state (a wave-number sweep asks for them at every wave
-    vector), read-only."""
-    key = ("split harmonics", n_theta)
-    if key in prop._cache:
-        return prop._cache[key]
-    l, h_lift = azimuth_harmonics(prop, n_theta=n_theta, part="lift")
-    l_d, h_drag = azimuth_harmonics(prop, n_theta=n_theta, part="drag")
-    index = {int(x): i for i, x in enumerate(l)}
-    drag = np.zeros_like(h_lift)
-    for i, x in enumerate(l_d):                # the drag part's harmonics are among the lift's
-        if int(x) in index:
-            drag[:, :, index[int(x)]] = h_drag[:, :, i]
-    for array in (l, h_lift, drag):
+    Returns ``(l, shifts, h_lift, h_drag)``: l (n_l,), shifts = (-1, 0, 1), h_lift of shape
+    (3, 6, 3, n_l, n_radial), h_drag (6, 3, n_l, n_radial). They depend on the propeller alone
+    (a frozen object), not on the wave, so its cache keeps them (a wave-number sweep asks for
+    them at every wave vector), read-only."""
+    return prop._cache.split_harmonics(n_theta, lambda: _build_split(prop, n_theta))
+
+
+def _build_split(prop, n_theta):
+    theta = 2 * np.pi * np.arange(n_theta) / n_theta
+    st = blade_state(prop)
+    lift = np.fft.ifft(_lift_pieces(prop, theta, st), axis=-1)
+    drag = np.fft.ifft(perturbation_matrix(prop, theta, state=st, part="drag"), axis=-1)
+    l = np.rint(np.fft.fftfreq(n_theta, 1.0 / n_theta)).astype(int)
+    size = np.maximum(np.abs(lift).max(axis=(0, 1, 2, 3)), np.abs(drag).max(axis=(0, 1, 2)))
+    keep = (size > 1e-15 * size.max()) & (np.abs(l) < n_theta // 2)
+    order = np.argsort(l[keep])
+    l = l[keep][order]
+    h_lift = np.moveaxis(lift[..., keep][..., order], -1, 3)
+    h_drag = np.moveaxis(drag[..., keep][..., order], -1, 2)
+    shifts = np.array(_UPWASH_SHIFTS)
+    for array in (l, shifts, h_lift, h_drag):
         array.setflags(write=False)
-    prop._cache[key] = (l, h_lift, drag)
-    return prop._cache[key]
+    return l, shifts, h_lift, h_drag
 
 
 def _reduced_frequency(prop, f_local):
@@ -683,9 +764,12 @@ def point_lines(prop: Propeller, *, n_theta: int = 64, f_eff=0.0):
     With k_a -> 0 only the n = 0 Bessel term survives, so A_p = B integral h^(-p)(eta) d eta
     for p a multiple of B. For alpha_T = 0 and B >= 3 only p = 0 remains and the propeller is
     a constant 6x3 matrix (X_u, Y_v = Z_w, L_u, M_v = N_w and their signs); for B = 2 the
-    l = +-2 harmonics add lines at p = +-2. With ``sears="per-line"`` the blade element meets
-    the uniform gust at its own frequency f_eff, so the lift part is multiplied by
-    S(f_eff sigma / 2 V_0) station by station; at f_eff = 0 that is the quasi-static matrix.
+    l = +-2 harmonics add lines at p = +-2. With ``sears="per-line"`` the phase of S adds
+    Z_v = -Y_w and N_v = -M_w (the symmetry keeps Y_v = Z_w), and the section meets the
+    axial gust u at f_eff and the projection of v and w at f_eff -+ 1, so the lift part of
+    each upwash harmonic m is multiplied by S((f_eff + m) sigma / 2 V_0) station by station;
+    at f_eff = 0 that leaves X_u and L_u quasi-static and scales the lift part of Y_v, Z_w,
+    M_v and N_w by Re S(sigma / 2 V_0).
 
     Parameters
     ----------
@@ -724,15 +808,16 @@ def _point_amplitudes(prop, f_eff, n_theta=64):
     """p and A_p(f_eff) of the point approximation, shape (6, 3, n_p, n_f)."""
     wq = prop.nodes[1]
     if prop.sears == "per-line":
-        l, h_lift, h_drag = _split_harmonics(prop, n_theta)
-        S = sears(_reduced_frequency(prop, f_eff))                      # (n_f, n_eta)
+        l, shifts, h_lift, h_drag = _split_harmonics(prop, n_theta)
+        S = sears(_reduced_frequency(prop, f_eff[:, None] + shifts))     # (n_f, 3, n_eta)
     else:
         l, h_drag = azimuth_harmonics(prop, n_theta=n_theta)
-        h_lift, S = np.zeros_like(h_drag), np.zeros((f_eff.size, wq.size))
+        h_lift = np.zeros((1, *h_drag.shape))
+        S = np.zeros((f_eff.size, 1, wq.size))
     p = np.array(sorted({-x for x in l.tolist() if x % prop.blades == 0}), dtype=int)
     cols = [list(l).index(-q) for q in p]
     A = prop.blades * (np.einsum("rjpq,q->rjp", h_drag[:, :, cols], wq)[..., None]
-                       + np.einsum("rjpq,fq,q->rjpf", h_lift[:, :, cols], S, wq))
+                       + np.einsum("srjpq,fsq,q->rjpf", h_lift[:, :, :, cols], S, wq))
     return p, A
 
 
@@ -817,8 +902,8 @@ def _spectrum_inputs(prop, f, sigma, scale, model):
     return ff, sig, ell, model, float(steady_loads(prop)[0])
 
 
-def point_load_spectrum(prop: Propeller, f, *, sigma, scale,
-                        model: str = "von-karman") -> LoadSpectrum:
+def point_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman",
+                        decorrelation=0.0, nodes: int = 200) -> LoadSpectrum:
     """Time-averaged PSDs of the six loads in the point approximation (gust uniform over disk).
 
     **An extension of the source** (Barlow's Part IV is missing). Each line p of `point_lines`
@@ -828,6 +913,15 @@ def point_load_spectrum(prop: Propeller, f, *, sigma, scale,
     lambda [rad/R] (the two-sided 1-D spectra of `flightlib.turbulence`, per rad/R; df =
     lambda dOmega). The variance is sigma^2 sum |A_p|^2 when A does not depend on frequency,
     else the f-integral by Gauss-Legendre on geometric panels out to 1e6 / ell.
+
+    Turbulence that is not frozen: with ``decorrelation`` gamma > 0 every Fourier mode loses
+    its correlation in time as exp(-2 pi gamma |tau|) (gamma in shaft orders, the same for all
+    wave numbers: an illustration, not a model of decaying turbulence), so S_w(k, f_i) =
+    Phi(k) g(f_i) with the Lorentzian g = (gamma / pi) / (gamma^2 + f_i^2), and by Barlow's
+    eq. (10) each line's frozen spectrum is convolved with g. The convolution of line p is
+    split at the midpoint between its frozen peak (f = p, half-width c = lambda / ell) and
+    the Lorentzian's peak (at f); each half is mapped by x = centre + width tan(psi) and
+    integrated by Gauss-Legendre with ``nodes`` nodes. The variance is unchanged.
 
     Parameters
     ----------
@@ -840,6 +934,10 @@ def point_load_spectrum(prop: Propeller, f, *, sigma, scale,
     scale : float
         Longitudinal scale L_u [m].
     model : {"von-karman", "dryden"}
+    decorrelation : float
+        gamma >= 0 [shaft orders]; 0 for frozen turbulence.
+    nodes : int
+        Gauss-Legendre nodes in each half of a convolution (used when gamma > 0).
 
     Returns
     -------
@@ -857,21 +955,45 @@ def point_load_spectrum(prop: Propeller, f, *, sigma, scale,
     True
     """
     ff, sig, ell, model, thrust = _spectrum_inputs(prop, f, sigma, scale, model)
+    gamma = as_scalar(decorrelation, "decorrelation", nonnegative=True)
+    nodes = as_int(nodes, "nodes", low=8, high=20000)
     lam = prop.advance_ratio
 
-    def spectra(fe):                                   # (6, n_f) summed over lines, per f_eff
+    def spectra(fe):           # p (n_p,) and |A_p(f_eff)|^2 of shape (6, 3, n_p, n_f_eff)
         p, A = _point_amplitudes(prop, fe.ravel())
         A2 = np.abs(A) ** 2                                                # (6, 3, n_p, n)
         return p, A2
 
     p, A2 = spectra(np.zeros(1))
-    psd = np.zeros((6, ff.size))
-    for i, q in enumerate(p):
-        fe = ff - q
+
+    def line_psd(i, q, fo):                # frozen PSD of line q at output frequencies fo
+        fe = np.ravel(fo) - q
         A2f = spectra(fe)[1][:, :, i] if prop.sears == "per-line" else A2[:, :, i]
         Om = fe / lam                                                      # rad per R
-        psd += (A2f[:, 0] * _one_dimensional(model, "u", Om, sig, ell)
-                + (A2f[:, 1] + A2f[:, 2]) * _one_dimensional(model, "w", Om, sig, ell)) / lam
+        out = (A2f[:, 0] * _one_dimensional(model, "u", Om, sig, ell)
+               + (A2f[:, 1] + A2f[:, 2]) * _one_dimensional(model, "w", Om, sig, ell)) / lam
+        return out.reshape((6, *np.shape(fo)))
+
+    psd = np.zeros((6, ff.size))
+    if gamma == 0.0:
+        for i, q in enumerate(p):
+            psd += line_psd(i, q, ff)
+    else:
+        xg, wg = np.polynomial.legendre.leggauss(nodes)
+        c = lam / ell                                 # the frozen line's half-width
+        for i, q in enumerate(p):
+            d = (ff - q)[:, None]
+            s = np.where(d >= 0, 1.0, -1.0)
+            x_all, w_all = [], []
+            # the frozen peak's side of the midpoint, then the Lorentzian's side
+            for centre, width, sign in ((q, c, s), (ff[:, None], gamma, -s)):
+                top = np.arctan(0.5 * np.abs(d) / width)          # the split at the midpoint
+                ang = 0.5 * (top + np.pi / 2) * (xg + 1) - np.pi / 2
+                x_all.append(centre + sign * width * np.tan(ang))
+                w_all.append(0.5 * (top + np.pi / 2) * wg * width / np.cos(ang) ** 2)
+            x_all, w_all = np.concatenate(x_all, axis=1), np.concatenate(w_all, axis=1)
+            g = (gamma / np.pi) / (gamma**2 + (ff[:, None] - x_all) ** 2)
+            psd += np.einsum("rfx,fx->rf", line_psd(i, q, x_all), g * w_all)
     if prop.sears != "per-line":
         var = sig**2 * A2[..., 0].sum(axis=(1, 2))
     else:                                  # integral over f_eff of every line's spectrum
@@ -899,13 +1021,13 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
     the angle exactly (Parseval over the azimuth harmonics of each line) and k_a by
     Gauss-Legendre on geometric panels.
 
-    With ``sears="per-line"`` the lift part of the Bessel term n = p + l of each line carries
-    S((f_eff + n) sigma / 2 V_0) station by station, as in `propeller_transfer_lines`; at the
-    output frequency f that is S((f + l) sigma / 2 V_0) for every line. The disk integrals
-    then depend on the frequency and are recomputed at each f and at each node of the
-    variance's k_x integral, where "none" and "modulus" compute them once for all frequencies
-    and keep them: for 41 frequencies a call took 1.8 s of CPU per-line, and 0.2-0.6 s for a
-    first call and 0.03 s for a repeated one with the other two.
+    With ``sears="per-line"`` the lift part of the Bessel term n = p + l of each line, upwash
+    harmonic m, carries S((f_eff + n + m) sigma / 2 V_0) station by station, as in
+    `propeller_transfer_lines`; at the output frequency f that is S((f + l + m) sigma / 2 V_0)
+    for every line. The disk integrals then depend on the frequency: "per-line" recomputes
+    them at each f and at each node of the variance's k_x integral, "none" and "modulus"
+    compute them once per propeller and set of lines and keep them;
+    benchmarks/bench_propeller.py measures both.
 
     Parameters
     ----------
@@ -945,10 +1067,8 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
         p_max = max(6 * B, B * int(np.ceil(np.abs(ff).max() / B)) + 2 * B)
     p_max = as_int(p_max, "p_max", low=0)
     P = B * np.arange(-(p_max // B), p_max // B + 1)
-    key = ("spectral", tuple(P.tolist()))
-    if key not in prop._cache:                 # the turbulence-independent part, once per P
-        prop._cache[key] = _disk_integrals(prop, P)
-    disk = prop._cache[key]
+    # the turbulence-independent part, once per propeller and set of lines
+    disk = prop._cache.disk_integrals(P, lambda: _disk_integrals(prop, P))
     ka, wka = disk["ka"], disk["wka"]
     per_line = prop.sears == "per-line"
     # tabulate E once (log-log interpolation; 4000 points per 12 decades, error ~1e-5)
@@ -972,7 +1092,7 @@ def disk_load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-ka
 
     kx = (ff[:, None] - P[None, :]) / (2 * np.pi * lam)                  # (n_f, n_p)
     # frequencies per block; the per-line block holds (n, 6, 3, p, l, k_a) complex integrals,
-    # and 4 at a time took 1.74-1.84 s of CPU for chapter 5's 41 frequencies, 8 1.78-2.05 s
+    # so its blocks are small (memory), the others' large (fewer calls)
     chunk = 4 if per_line else 64
     l = disk["l"]
     psd = np.concatenate(
@@ -1005,7 +1125,7 @@ def _disk_integrals(prop, P):
     fine = prop.replace(n_radial=max(prop.n_radial, 48))
     per_line = prop.sears == "per-line"
     if per_line:
-        l, h_lift, h = _split_harmonics(fine)
+        l, shifts, h_lift, h = _split_harmonics(fine)
     else:
         l, h = azimuth_harmonics(fine)
     eta, wq = fine.nodes
@@ -1017,7 +1137,7 @@ def _disk_integrals(prop, P):
     disk = dict(ka=ka, wka=wka, l=l, P=P, B=prop.blades,
                 I=np.einsum("rjlq,plkq->rjplk", h, J, optimize=True))     # (6,3,p,l,ka)
     if per_line:
-        disk.update(h_lift=h_lift, J=J, c=_reduced_frequency(fine, 1.0))
+        disk.update(h_lift=h_lift, shifts=shifts, J=J, c=_reduced_frequency(fine, 1.0))
     else:
         disk["forms"] = _forms(disk, disk["I"])
     return disk
@@ -1026,19 +1146,21 @@ def _disk_integrals(prop, P):
 def _integrals_at(disk, met):
     """The radial integrals with the per-line factor, shape (n, 6, 3, p, l, ka): the
     frequency-independent part ``disk["I"]`` (the drag part) plus the lift part
-    ``integral h_lift^l(eta) S(met[e, p, l] sigma / 2 V_0) J_(p+l)(2 pi k_a eta) d eta``, where
-    met (shape (n, p, l)) is the frequency at which the element meets the term [shaft orders].
-    Sears values are computed once per distinct frequency; per (p, l) one real matrix product
-    takes the real and imaginary parts together (J is real), and the sum is written in place."""
+    ``sum_m integral h_lift,m^l(eta) S((met[e, p, l] + m) sigma / 2 V_0) J_(p+l)(2 pi k_a eta)
+    d eta``, where met (shape (n, p, l)) is the frequency at which the element meets the gust
+    term [shaft orders] and m the harmonic of the upwash. Sears values are computed once per
+    distinct frequency; per (p, l) one real matrix product takes the real and imaginary parts
+    together (J is real), and the sum is written in place."""
     h_lift, J, c, base = disk["h_lift"], disk["J"], disk["c"], disk["I"]
     met = np.asarray(met, dtype=float)
     values, inverse = np.unique(met, return_inverse=True)
-    S = sears(values[:, None] * c)[inverse.reshape(met.shape)]           # (n, p, l, eta)
+    S = sears((values[:, None] + disk["shifts"])[..., None] * c)          # (v, m, eta)
+    S = S[inverse.reshape(met.shape)]                                     # (n, p, l, m, eta)
     n_e, n_p, n_l = met.shape
     out = np.empty((n_e, 6, 3, n_p, n_l, J.shape[2]), dtype=complex)
     for i in range(n_p):
         for j in range(n_l):
-            left = h_lift[:, :, j, None, :] * S[None, None, :, i, j, :]     # (6, 3, n, eta)
+            left = np.einsum("mrjq,nmq->rjnq", h_lift[:, :, :, j], S[:, i, j])  # (6, 3, n, eta)
             parts = np.concatenate([left.real, left.imag]).reshape(-1, left.shape[-1])
             prod = (parts @ J[i, j].T).reshape(2, 6, 3, n_e, -1)           # one real GEMM
             target = np.moveaxis(out[:, :, :, i, j], 0, 2)                  # (6, 3, n, ka) view
@@ -1089,7 +1211,7 @@ def _forms(disk, I):
 def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman",
                   point: bool = False, p_max=None) -> LoadSpectrum:
     """Time-averaged load PSDs in isotropic turbulence: `disk_load_spectrum`, or with
-    ``point=True`` `point_load_spectrum` (``p_max`` then unused).
+    ``point=True`` `point_load_spectrum` (``p_max`` is then refused: it is for the disk).
 
     See Also
     --------
@@ -1103,6 +1225,6 @@ def load_spectrum(prop: Propeller, f, *, sigma, scale, model: str = "von-karman"
     """
     if as_flag(point, "point"):
         if p_max is not None:
-            as_int(p_max, "p_max", low=0)
+            raise ValueError("p_max is for the disk model; leave it None with point=True")
         return point_load_spectrum(prop, f, sigma=sigma, scale=scale, model=model)
     return disk_load_spectrum(prop, f, sigma=sigma, scale=scale, model=model, p_max=p_max)

@@ -278,12 +278,14 @@ def test_point_matrix_structure_and_two_blade_lines():
     mask = np.zeros((6, 3), bool)
     mask[[0, 1, 2, 3, 4, 5], [0, 1, 2, 0, 1, 2]] = True
     assert np.abs(A[~mask]).max() < 1e-15 * np.abs(A).max()
-    # the per-line Sears factor keeps the rotational symmetry, and at f_eff = 0 it is 1
+    # the per-line Sears factor keeps the rotational symmetry; at f_eff = 0 it leaves the axial
+    # input quasi-static (X_u, L_u: the upwash -u is steady), not the in-plane one
     _, Ac = point_lines(PROP.replace(sears="per-line"), f_eff=0.7)
     assert Ac[2, 2, 0] == pytest.approx(Ac[1, 1, 0], rel=1e-13)
     _, A0 = point_lines(PROP.replace(sears="per-line"))
     _, Aq = point_lines(PROP.replace(sears="none"))
-    np.testing.assert_allclose(A0, Aq, atol=1e-16)
+    np.testing.assert_allclose(A0[[0, 3], 0], Aq[[0, 3], 0], rtol=1e-14)
+    assert abs(A0[2, 2, 0]) < 0.95 * abs(Aq[2, 2, 0])
     # B = 2: the l = +-2 harmonics survive as 2P lines for a uniform in-plane gust
     p2, A2 = point_lines(PROP.replace(blades=2))
     assert p2.tolist() == [-2, 0, 2]
@@ -492,8 +494,8 @@ def test_per_line_sears_keeps_conjugate_symmetry_and_tends_to_quasi_static():
 
 
 def test_per_line_sears_uses_each_lines_frequency():
-    # one blade element, lift only: the line p of a wave with k_a = 0 carries
-    # S((f_eff) sigma / 2 V0) exactly (n = 0), whatever p
+    # lift only: with k_a = 0 (n = 0) the axial gust u is met at f_eff, so X_u carries
+    # S(f_eff sigma / 2 V0) exactly, station by station
     prop = PROP.replace(sears="per-line", drag=0.0, n_radial=2)
     st_ = blade_state(prop)
     f_eff = 1.7
@@ -501,10 +503,35 @@ def test_per_line_sears_uses_each_lines_frequency():
     _, Aq = point_lines(prop.replace(sears="none"))
     from flightlib.aerodynamics import sears
     S = sears(f_eff * st_.sigma / (2 * np.hypot(st_.lam0, st_.eta)))
-    h = azimuth_harmonics(prop.replace(sears="none"))[1][2, 2, 2]      # Z_w, l = 0
+    h = azimuth_harmonics(prop.replace(sears="none"))[1][0, 0, 2]      # X_u, l = 0
     expected = prop.blades * np.sum(h * S * prop.nodes[1])
+    assert A[0, 0, 0] == pytest.approx(expected, rel=1e-12)
+    assert abs(A[0, 0, 0]) < abs(Aq[0, 0, 0])
+
+
+def test_per_line_sears_meets_the_in_plane_gust_at_one_cycle_per_revolution():
+    # a steady uniform cross-flow w (f_eff = 0, k = 0): each section's upwash -w cos(theta)
+    # varies once per revolution, so the lift part of Z_w is scaled by Re S(k_r), k_r =
+    # sigma / 2 V0, station by station (the harmonics at +-1 carry S(k_r) and its conjugate),
+    # while the drag part stays quasi-static; the same holds for the disk series at k = 0
+    prop = PROP.replace(sears="per-line")
+    quasi = prop.replace(sears="none")
+    st_ = blade_state(quasi)
+    from flightlib.aerodynamics import sears
+    S = sears(st_.sigma / (2 * np.hypot(st_.lam0, st_.eta)))
+    lift = azimuth_harmonics(quasi, part="lift")[1][2, 2, 2]             # Z_w, l = 0
+    drag = azimuth_harmonics(quasi, part="drag")[1]
+    l_d = azimuth_harmonics(quasi, part="drag")[0].tolist()
+    expected = prop.blades * np.sum((lift * S.real + drag[2, 2, l_d.index(0)]) * prop.nodes[1])
+    _, A = point_lines(prop)
     assert A[2, 2, 0] == pytest.approx(expected, rel=1e-12)
-    assert abs(A[2, 2, 0]) < abs(Aq[2, 2, 0])
+    lines = propeller_transfer_lines(prop, [0.0, 0.0, 0.0], 0.0)
+    assert lines.amplitude[2, 2, lines.p == 0][0] == pytest.approx(expected, rel=1e-12)
+    # and the lift pieces add up to the lift part of the kernel
+    from flightlib.propeller import _split_harmonics
+    l, _, h_lift, _ = _split_harmonics(prop)
+    np.testing.assert_allclose(h_lift.sum(axis=0), azimuth_harmonics(quasi, part="lift")[1],
+                               atol=1e-15)
 
 
 def test_point_spectrum_with_per_line_factor_integrates_to_its_variance():
@@ -534,3 +561,55 @@ def test_kernel_parts_add_up_and_lift_part_is_linear_in_the_lift_slope():
     # and with the 1/rev modulus only the lift part changes
     mod = perturbation_matrix(prop.replace(sears="modulus"), theta, part="drag")
     np.testing.assert_allclose(mod, drag, atol=1e-15)
+
+
+def test_one_blade_sweep_sums_to_the_propeller_and_obeys_the_blade_sum():
+    # blade=m sweeps blade m alone; the B blades add up to the full sweep, and blade 1's lines
+    # times B(p) are the full lines (eq. (74)), at a thrust-axis angle (every harmonic present)
+    prop = generic_three_blade(sears="none", alpha_T=math.radians(10))
+    wave, t1 = [0.05, 0.4, 0.2], 2 * np.pi * np.arange(64) / 64
+    parts = [simulate_gust_response(prop, wave, 0.3, t1, blade=m) for m in (1, 2, 3)]
+    whole = simulate_gust_response(prop, wave, 0.3, t1)
+    np.testing.assert_allclose(sum(parts), whole, rtol=0, atol=1e-14 * np.abs(whole).max())
+    p, one = lines_from_simulation(prop, wave, 0.3, n_samples=64, blade=1)
+    _, full = lines_from_simulation(prop, wave, 0.3, n_samples=64)
+    np.testing.assert_allclose(full, one * blade_sum(p, 3), rtol=0,
+                               atol=1e-12 * np.abs(full).max())
+    with pytest.raises(ValueError, match="blade"):
+        simulate_gust_response(prop, wave, 0.3, t1, blade=4)
+
+
+@pytest.mark.parametrize("gamma", [0.02, 0.1])
+def test_decorrelated_point_spectrum_is_the_lorentzian_of_the_summed_width(gamma):
+    # Dryden thrust in the point approximation: the frozen spectrum is the Lorentzian of
+    # half-width c = lambda R / L; convolved with the Lorentzian of gamma it has c + gamma
+    from flightlib.propeller import point_load_spectrum
+    prop = generic_three_blade(sears="none")
+    f = np.geomspace(1e-3, 10, 40)
+    S = point_load_spectrum(prop, f, sigma=3.0, scale=100.0, model="dryden",
+                            decorrelation=gamma)
+    c = prop.advance_ratio * prop.radius / 100.0 + gamma
+    X_u, sig = point_lines(prop)[1][0, 0, 0], 3.0 / prop.tip_speed
+    np.testing.assert_allclose(S.psd[0], X_u**2 * sig**2 * (c / np.pi) / (c**2 + f**2),
+                               rtol=1e-6)
+    frozen = point_load_spectrum(prop, f, sigma=3.0, scale=100.0, model="dryden")
+    np.testing.assert_allclose(S.variance, frozen.variance)     # the variance is unchanged
+
+
+def test_decorrelation_spreads_every_line_of_a_two_blade_propeller():
+    # lines at p = 0, +-2 and both signs of f: a vanishing rate returns the frozen spectrum
+    from flightlib.propeller import point_load_spectrum
+    prop = generic_three_blade(sears="none", blades=2)
+    f = np.array([-2.5, -1.0, 0.5, 2.5])
+    frozen = point_load_spectrum(prop, f, sigma=3.0, scale=100.0, model="dryden")
+    # far from a line the convolved tail grows by about gamma / c (c = 0.00375 here): 0.3 %
+    slow = point_load_spectrum(prop, f, sigma=3.0, scale=100.0, model="dryden",
+                               decorrelation=1e-5, nodes=400)
+    np.testing.assert_allclose(slow.psd[2], frozen.psd[2], rtol=4e-3)
+    with pytest.raises(ValueError, match="decorrelation"):
+        point_load_spectrum(prop, f, sigma=3.0, scale=100.0, decorrelation=-1.0)
+
+
+def test_point_spectrum_refuses_p_max():
+    with pytest.raises(ValueError, match="p_max"):
+        load_spectrum(PROP, [0.0], sigma=1.0, scale=30.0, point=True, p_max=6)

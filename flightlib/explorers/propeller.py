@@ -15,6 +15,8 @@ __all__ = ["PropellerGustExplorer"]
 
 _P_SHOWN = 12          # harmonics |p| <= 12 are drawn (four blade orders of a 3-blade propeller)
 _REVS = 3              # revolutions of load history
+# the Sears options: the control's label -> the Propeller's sears mode
+_SEARS = {"quasi-static": "none", "1/rev modulus": "modulus", "per-line": "per-line"}
 
 
 class PropellerGustExplorer(Explorer):
@@ -28,6 +30,12 @@ class PropellerGustExplorer(Explorer):
     the direct time-domain sweep of the blades (`simulate_gust_response`): they coincide. It is
     shown relative to the point approximation's |Z_w|, the response to a gust uniform over the
     disk.
+
+    The Sears control chooses the sections: quasi-static (the chapter's model), the
+    once-per-revolution modulus |S(k_r)| (the chapter's reading of Barlow's factor), or the
+    per-line factor. The per-line factor acts on the lines only (it is a frequency-domain
+    operation), so with it the time-domain sweep, which is quasi-static, is not drawn, and the
+    readout says so.
     """
 
     # The continuous controls first: the first slider is the one a reader drags (five
@@ -37,6 +45,7 @@ class PropellerGustExplorer(Explorer):
         Control("psi", "wave direction from flight path ψ [deg]", 60.0, 0.0, 90.0, 1.0),
         Control("J", "advance ratio J = U/nD", 0.785, 0.3, 1.5, 0.005),
         Control("blades", "blades B", 3, 2, 6, 1, kind="int"),
+        Control("sears", "sections", "quasi-static", kind="choice", options=tuple(_SEARS)),
     )
     figsize = (11.0, 4.8)
 
@@ -72,16 +81,24 @@ class PropellerGustExplorer(Explorer):
         self.ax_t.legend(loc="upper right", fontsize=10)
         self.info = self.strip_text(1)
 
-    def _propeller(self, J, blades):
+    def _propeller(self, J, blades, sears):
         """The propeller, its azimuth harmonics and the point approximation's |Z_w|, which
-        depend on J and B only: kept for the last pair, so that a drag of the gust's
-        wavelength or direction skips them (they are two fifths of an update)."""
-        key = (float(J), int(blades))
+        depend on J, B and the sections only: kept for the last triple, so that a drag of the
+        gust's wavelength or direction skips them (they are two fifths of an update). With
+        the per-line factor the harmonics are the library's own (split into lift and drag)
+        and the point level depends on f_eff, so both are None here."""
+        if sears not in _SEARS:
+            raise ValueError(f"sears must be one of {tuple(_SEARS)}, got {sears!r}")
+        key = (float(J), int(blades), sears)
         if getattr(self, "_propeller_key", None) != key:
-            prop = pr.generic_three_blade(blades=int(blades), advance_ratio=float(J) / math.pi)
-            harmonics = pr.azimuth_harmonics(prop)
-            l, h = harmonics                   # point approximation, p = 0: B int h^0 d eta
-            point = prop.blades * abs(np.sum(h[2, 2, list(l).index(0)] * prop.nodes[1]))
+            prop = pr.generic_three_blade(blades=int(blades), advance_ratio=float(J) / math.pi,
+                                          sears=_SEARS[sears])
+            if prop.sears == "per-line":
+                harmonics = point = None
+            else:
+                harmonics = pr.azimuth_harmonics(prop)
+                l, h = harmonics               # point approximation, p = 0: B int h^0 d eta
+                point = prop.blades * abs(np.sum(h[2, 2, list(l).index(0)] * prop.nodes[1]))
             self._propeller_value = (prop, harmonics, point)
             self._propeller_key = key
         return self._propeller_value
@@ -98,11 +115,11 @@ class PropellerGustExplorer(Explorer):
             cache[key] = np.exp(1j * np.outer(self.t, p))
         return cache[key]
 
-    def compute(self, wavelength, psi, J, blades):
+    def compute(self, wavelength, psi, J, blades, sears):
         lam_w = float(wavelength)
         if not lam_w > 0:
             raise ValueError(f"wavelength must be positive, got {wavelength}")
-        prop, harmonics, point = self._propeller(J, blades)
+        prop, harmonics, point = self._propeller(J, blades, sears)
         a = math.radians(float(psi))
         k = np.array([math.cos(a), 0.0, math.sin(a)]) / lam_w            # cycles per radius
         lines = pr.propeller_transfer_lines(prop, k, 0.0, harmonics=harmonics)
@@ -114,9 +131,17 @@ class PropellerGustExplorer(Explorer):
         # spins for tens of milliseconds on the other core (the browser's, during a drag)
         phases = np.einsum("tp,p->t", self._harmonic_phases(lines.p), Zw)
         series = np.real(np.exp(1j * lines.f_eff * self.t) * phases)
-        sim = np.real(pr.simulate_gust_response(prop, k, 0.0, self.t_sim)[2, 2])
+        if prop.sears == "per-line":
+            # the element meets a uniform gust at f_eff: the point level at that frequency;
+            # no time-domain sweep exists for a frequency-domain factor
+            p0, A0 = pr.point_lines(prop, f_eff=lines.f_eff)
+            point = float(abs(A0[2, 2, list(p0).index(0)]))
+            sim = np.full(self.t_sim.size, np.nan)
+        else:
+            sim = np.real(pr.simulate_gust_response(prop, k, 0.0, self.t_sim)[2, 2])
         return {"f": lines.f_o, "p": lines.p, "amp": np.abs(Zw), "series": series, "sim": sim,
-                "point": point, "f_eff": lines.f_eff, "k_a": lines.k_a, "B": prop.blades}
+                "point": point, "f_eff": lines.f_eff, "k_a": lines.k_a, "B": prop.blades,
+                "swept": prop.sears != "per-line"}
 
     def animated_artists(self):
         return [self.stems, self.heads, self.point, self.series, self.sim, self.info]
@@ -136,5 +161,6 @@ class PropellerGustExplorer(Explorer):
             # redraw); the frame drawn once the slider rests has it
             self.info.set_text("")
             return
+        note = "" if r["swept"] else "; per-line factor: series only (the sweep is quasi-static)"
         self.info.set_text(f"f_eff = {r['f_eff']:.3f}, blade freq. = {r['B']}, "
-                           f"k_a = {r['k_a']:.3f} cycles/R, lines > 1e-3 max: {strong}")
+                           f"k_a = {r['k_a']:.3f} cycles/R, lines > 1e-3 max: {strong}{note}")
