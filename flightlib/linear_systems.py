@@ -290,7 +290,8 @@ def adjugate_eigenvectors(A, eigenvalue, *, rtol: float = 1e-7) -> np.ndarray:
     Every nonzero column of adj(lambda I - A) solves B(lambda) u = 0 (3.3,15b). If adj B(lambda)
     is null (a repeated root with g > 1 independent eigenvectors, i.e. B(lambda) of rank
     n - g), the first non-null derivative, d^(g-1)/ds^(g-1) adj B at lambda, supplies g
-    independent columns (Etkin section 3.3, repeated roots, cases ii and iii).
+    independent columns (Etkin section 3.3, repeated roots, cases ii and iii) when adj B
+    vanishes to order exactly g - 1; otherwise a ValueError is raised.
 
     Parameters
     ----------
@@ -310,7 +311,9 @@ def adjugate_eigenvectors(A, eigenvalue, *, rtol: float = 1e-7) -> np.ndarray:
     Raises
     ------
     ValueError
-        If ``eigenvalue`` is not a root of f(s) (B(lambda) is not singular).
+        If ``eigenvalue`` is not a root of f(s) (B(lambda) is not singular), or if ``A`` has
+        g > 1 eigenvectors there but the (g-1)-th derivative of adj B has rank below g
+        (several Jordan blocks of size > 1, e.g. blockdiag(J2, J2)): Etkin's rule fails.
 
     Examples
     --------
@@ -334,9 +337,22 @@ def adjugate_eigenvectors(A, eigenvalue, *, rtol: float = 1e-7) -> np.ndarray:
     P = adjugate_polynomial(Am)
     k = g - 1
     Dk = np.zeros((n, n), dtype=complex)
+    scale = 0.0
     for j in range(n - k):
         p = n - 1 - j  # P[j] multiplies s^p
-        Dk += P[j] * (np.prod(np.arange(p - k + 1, p + 1)) * lam ** (p - k))
+        term = P[j] * (np.prod(np.arange(p - k + 1, p + 1)) * lam ** (p - k))
+        Dk += term
+        scale += np.linalg.norm(term, 2)
+    # Etkin's rule holds when adj B vanishes to order exactly g - 1; with several Jordan
+    # blocks of size > 1 (e.g. blockdiag(J2, J2)) it vanishes to higher order, so this
+    # derivative has rank below g (or is null) and cannot supply the g eigenvectors
+    sv_k = np.linalg.svd(Dk, compute_uv=False)
+    rank_k = int(np.sum(sv_k > rtol * max(scale, 1e-300)))
+    if rank_k < g:
+        raise ValueError(f"A has {g} independent eigenvectors at eigenvalue {lam}, but the "
+                         f"derivative of order {k} of adj(sI - A) there has rank {rank_k} < {g} "
+                         "(a root with several Jordan blocks larger than 1): the adjugate rule "
+                         "cannot supply them; use eigensystem or a null space of lambda I - A")
     return _leading_columns(Dk, g)
 
 

@@ -156,6 +156,18 @@ def test_repeated_roots_cases():
         eigensystem([[2.0, 1.0], [0.0, 2.0]])
 
 
+def test_adjugate_rule_fails_for_two_jordan_blocks():
+    # blockdiag(J2, J2) at -1: adj B and d/ds adj B are both null, g = 2; Etkin's rule
+    # ("higher derivatives for more") would return NaN columns: a clear error instead
+    J2 = np.array([[-1.0, 1.0], [0.0, -1.0]])
+    A = scipy.linalg.block_diag(J2, J2)
+    with pytest.raises(ValueError, match="A has 2 independent eigenvectors"):
+        adjugate_eigenvectors(A, -1.0)
+    # a single Jordan block beside a simple root still works (case i)
+    u = adjugate_eigenvectors(scipy.linalg.block_diag(J2, [[-2.0]]), -1.0)
+    assert u.shape == (3, 1) and np.allclose(np.abs(u[:, 0]), [1, 0, 0])
+
+
 def test_reciprocal_basis_is_adjoint_eigenvectors():
     # V^T U = I and A^T v_i = lambda_i v_i (adjoint system, section 3.3)
     rng = np.random.default_rng(6)
