@@ -12,8 +12,9 @@ so that each formula can be checked against a simulation.
 The statistics these formulas take as input (averages, correlation, spectra, densities and
 sample paths) are the concern of ``flightlib.random_processes``; this module only needs two
 numbers from them: ``sigma``, the rms of the process (2.6,26), and ``sigma_dot``, the rms of
-its slope (Etkin's sigma_1 of (2.6,36)-(2.6,39)), which ``random_processes.spectral_moments``
-returns. Arrays hold time along the last axis.
+its slope, sigma_vdot of (2.6,36)-(2.6,39) (the chapter's name; Etkin's letter is lost in
+the excerpt), which ``random_processes.spectral_moments`` returns. Arrays hold time along the
+last axis.
 """
 
 from __future__ import annotations

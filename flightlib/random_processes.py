@@ -501,7 +501,8 @@ class SpectralMoments:
     sigma : float
         sqrt of the integral of Phi, Etkin eq. (2.6,11) [unit].
     sigma_dot : float
-        sqrt of the integral of omega**2 Phi, eq. (2.6,39) [unit/s]; Etkin's sigma_1.
+        sqrt of the integral of omega**2 Phi, eq. (2.6,39) [unit/s]; the rms slope sigma_vdot
+        (the chapter's name; Etkin's letter is lost in the excerpt).
     """
 
     sigma: float
@@ -793,7 +794,8 @@ def slope_joint_pdf(v, vdot, sigma, sigma_dot):
     sigma : float
         Rms of v [unit].
     sigma_dot : float
-        Rms of the slope, Etkin's sigma_1 (2.6,39) [unit/s].
+        Rms of the slope (2.6,39) [unit/s], sigma_vdot (the chapter's name; Etkin's letter is
+        lost in the excerpt).
 
     Returns
     -------
