@@ -27,7 +27,9 @@ lint [CHAPTER.md ...]
     (whose per-file ignores for ``build/lint`` allow what notebooks do: imports in later cells).
 canonical [--check] CHAPTER.md ...
     Rewrite chapters in jupytext's canonical MyST form (what JupyterLab writes on save), so that
-    saving a chapter unchanged in Lab changes nothing; ``--check`` only lists those that differ.
+    saving a chapter unchanged in Lab changes nothing, with each solution's code cells collapsed
+    in Lab (as the book keeps solutions behind toggles); ``--check`` only lists those that
+    differ.
 cache-guard CACHEDIR [DIR ...]
     Empty the book's execution cache (and the other DIRs, e.g. Sphinx's doctrees) when flightlib
     or environment.txt changed since it was filled: jupyter-cache keys on a notebook's own text
@@ -218,11 +220,39 @@ def lint(chapter_paths: list[Path], outdir: Path = LINT_DIR) -> int:
     return subprocess.call([str(ruff if ruff.exists() else "ruff"), "check", *scripts], cwd=ROOT)
 
 
+#: The cell metadata that collapses a solution's code cell in JupyterLab (input and output
+#: hidden until the reader expands them), as the book keeps solutions behind their toggles.
+SOLUTION_HIDDEN = {"outputs_hidden": True, "source_hidden": True}
+
+
+def solution_code_cells(notebook) -> list:
+    """The code cells of ``notebook`` that lie inside an exercise's solution (between a
+    ``{solution-start}`` and its ``{solution-end}``)."""
+    from classroom.student import END, START
+
+    found, inside = [], False
+    for cell in notebook.cells:
+        if cell.cell_type == "code":
+            if inside:
+                found.append(cell)
+            continue
+        for line in cell.source.splitlines():
+            if START.match(line.strip()):
+                inside = True
+            elif END.match(line.strip()):
+                inside = False
+    return found
+
+
 def canonical_text(chapter: Path) -> str:
-    """The chapter as jupytext writes it back (what JupyterLab saves)."""
+    """The chapter as jupytext writes it back (what JupyterLab saves), with every solution's
+    code cells collapsed in JupyterLab (`SOLUTION_HIDDEN`)."""
     import jupytext
 
-    return jupytext.writes(jupytext.read(chapter, fmt="md:myst"), fmt="md:myst")
+    notebook = jupytext.read(chapter, fmt="md:myst")
+    for cell in solution_code_cells(notebook):
+        cell.metadata["jupyter"] = {**cell.metadata.get("jupyter", {}), **SOLUTION_HIDDEN}
+    return jupytext.writes(notebook, fmt="md:myst")
 
 
 def canonical(chapter_paths: list[Path], check_only: bool = False) -> list[Path]:
