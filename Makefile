@@ -81,12 +81,13 @@ browser: $(STAMP) ## tests of the built book: executed notebooks, pages in Chrom
 nbval: $(STAMP) ## execute every chapter again, compare its outputs with the book
 	$(BIN)/python -m book.tooling compare $(CHAPTERS)
 
-# The explorers dragged in a real JupyterLab (tests/test_lab_drag.py, through
-# benchmarks/bench_drag.py): every explorer shows frames during a drag and settles on the released
-# value. It runs each chapter a third time (in Lab's kernels), so it is a stage of its own,
-# run by CI after make test; `make bench` prints its speed figures.
-lab-drag: $(STAMP) ## drag every explorer in a real JupyterLab
-	$(BIN)/python -m pytest tests/test_lab_drag.py -m lab -p no:cacheprovider
+# The explorers dragged in a real JupyterLab (tests/test_lab_drag.py, through book/lab_drag.py):
+# every explorer shows frames during a drag and settles on the released value; and two chapters
+# read in Lab as the book renders them (tests/test_lab_render.py). It runs each chapter a third
+# time (in Lab's kernels), so it is a stage of its own, run by CI after make test; `make bench`
+# prints the drag's speed figures.
+lab-drag: $(STAMP) ## in a real JupyterLab: drag every explorer, read two chapters
+	$(BIN)/python -m pytest tests/test_lab_drag.py tests/test_lab_render.py -m lab -p no:cacheprovider
 
 # binder/postBuild, as repo2docker runs it: Lab opens the chapters as notebooks, and the venv's
 # python3 kernel spec carries OPENBLAS_NUM_THREADS=1 (a kernel Lab starts gets it from there)
