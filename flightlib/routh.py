@@ -9,7 +9,8 @@ n + 1 *test functions* are positive. Etkin builds them without division: write t
 coefficients in two rows (c_n, c_{n-2}, ...) and (c_{n-1}, c_{n-3}, ...), and form each new
 row by cross-multiplication, p_{i,j} = p_{i-1,1} p_{i-2,j+1} - p_{i-2,1} p_{i-1,j+1}; the test
 functions are the first column, and the last always contains the product c_0 F_{n-1} (the
-cross-multiplication leaves it times earlier leading entries, which Etkin drops). This gives exactly his printed forms:
+cross-multiplication leaves it times earlier leading entries, which Etkin drops). This gives
+exactly his printed forms:
 
 * cubic  A s^3 + B s^2 + C s + D: F = (A, B, BC - AD, D F_2);
 * quartic A s^4 + ... + E: F = (A, B, BC - AD, F_2 D - B^2 E, E F_3), with Routh's
