@@ -6,7 +6,8 @@ phugoid  0.0489
 
 A :class:`Table` is the last expression of a cell (or passed to ``display``); the notebook shows
 its HTML, and its text form (above) is what a terminal and nbval's text comparison see. Wide
-tables scroll inside their box in the book (``class="flightlib-table"``).
+tables scroll inside their box in the book (``class="flightlib-table"``, focusable so that the
+keyboard can scroll it).
 """
 
 from __future__ import annotations
@@ -54,7 +55,7 @@ class Table:
 
         body = "".join(f"<tr>{cells(r, 'td')}</tr>" for r in self.rows)
         caption = f"<caption>{html.escape(self.caption)}</caption>" if self.caption else ""
-        return (f'<div class="flightlib-table"><table>{caption}<thead><tr>'
+        return (f'<div class="flightlib-table" tabindex="0"><table>{caption}<thead><tr>'
                 f"{cells(self.header, 'th')}</tr></thead><tbody>{body}</tbody></table></div>")
 
     def __repr__(self) -> str:

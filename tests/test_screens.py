@@ -38,7 +38,10 @@ CLIPPED = """() => {
   }
   return out;
 }"""
-VISIBLE_CHAPTER_LINKS = """() => [...document.querySelectorAll('a')].filter(a => {
+#: Links to the chapters in the primary sidebar (or the drawer it moves into on a phone) that
+#: are within the window and visible.
+VISIBLE_CHAPTER_LINKS = """() => [...document.querySelectorAll(
+    '#pst-primary-sidebar a, #pst-primary-sidebar-modal a')].filter(a => {
   const r = a.getBoundingClientRect();
   return a.href.includes('/chapters/') && r.width > 0 && r.left >= 0
          && r.right <= innerWidth && r.top >= 0 && r.bottom <= innerHeight
@@ -46,8 +49,8 @@ VISIBLE_CHAPTER_LINKS = """() => [...document.querySelectorAll('a')].filter(a =>
 }).length"""
 
 
-def _open(browser, site, doc, viewport):
-    page = browser.new_page(viewport=viewport)
+def _open(browser, site, doc, viewport, touch=False):
+    page = browser.new_context(viewport=viewport, has_touch=touch).new_page()
     page.set_default_timeout(PAGE_TIMEOUT_MS)
     page.goto(f"{site}/{doc}.html", wait_until="load")
     page.wait_for_function("!window.MathJax || (MathJax.startup && MathJax.startup.promise)")
@@ -56,7 +59,7 @@ def _open(browser, site, doc, viewport):
 
 
 def test_the_menu_button_opens_the_contents_on_a_phone(browser, site):
-    page = _open(browser, site, CHAPTERS[0], PHONE)
+    page = _open(browser, site, CHAPTERS[0], PHONE, touch=True)
     try:
         assert page.evaluate(VISIBLE_CHAPTER_LINKS) == 0, "the contents show before the tap"
         page.locator(".primary-toggle:visible").first.tap()
@@ -64,7 +67,7 @@ def test_the_menu_button_opens_the_contents_on_a_phone(browser, site):
         shown = page.evaluate(VISIBLE_CHAPTER_LINKS)
         assert shown >= len(CHAPTERS) - 1, f"after the tap, {shown} chapter links in view"
     finally:
-        page.close()
+        page.context.close()
 
 
 def test_the_menu_button_toggles_the_sidebar_on_a_desktop(browser, site):
@@ -80,7 +83,7 @@ def test_the_menu_button_toggles_the_sidebar_on_a_desktop(browser, site):
         page.wait_for_timeout(500)
         assert page.evaluate(VISIBLE_CHAPTER_LINKS) == before, "the sidebar did not come back"
     finally:
-        page.close()
+        page.context.close()
 
 
 @pytest.mark.parametrize("viewport", [PHONE, DESKTOP], ids=["390px", "1280px"])
@@ -90,6 +93,6 @@ def test_nothing_is_cut_at_the_right_edge(browser, site, doc, viewport):
     try:
         clipped = page.evaluate(CLIPPED)
     finally:
-        page.close()
+        page.context.close()
     assert not clipped, f"{doc} at {viewport['width']} px: {len(clipped)} elements cut: " \
         + "; ".join(clipped[:6])

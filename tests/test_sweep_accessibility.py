@@ -40,7 +40,7 @@ def test_slider_has_a_label_and_a_value_text(sweep_html):
 def test_the_slider_shows_its_setting(sweep_html):
     control, html = sweep_html
     slider = re.search(r'<input id="(_anim_slider[0-9a-f]+)"[^>]*>', html)
-    shown = re.search(r'<output id="(_flightlib_value[0-9a-f]+)" class="flightlib-sweep-value" '
+    shown = re.search(r'<output id="(_flightlib_value_[0-9a-f]+)" class="flightlib-sweep-value" '
                       r'for="(\w+)">([^<]*)</output>', html[slider.end():])
     assert shown and shown.group(2) == slider.group(1), "no output beside the slider"
     assert shown.group(3).startswith(f"{control.label} = ")

@@ -58,7 +58,8 @@ def accessible_animation(html: str, description: str, label: str, settings: list
     html = html.replace(slider.group(0), f'{slider.group(0)} aria-label="{esc(label)}" '
                         f'aria-valuetext="{esc(settings[0])}"', 1)
     end = html.index(">", html.index(slider.group(0))) + 1    # the slider's tag ends here
-    value_id = slider.group(1).replace("_anim_slider", "_flightlib_value")
+    # the id ends in "_" before the uuid, so nbval-sanitize's 32-hex match takes the uuid alone
+    value_id = slider.group(1).replace("_anim_slider", "_flightlib_value_")
     html = (html[:end] + f'\n    <output id="{value_id}" class="flightlib-sweep-value" '
             f'for="{slider.group(1)}">{esc(settings[0])}</output>' + html[end:])
     script = (
