@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import pytest
 
-from tests.helpers import PAGE_TIMEOUT_MS, PAGES
+from tests.helpers import PAGES
 
 pytestmark = pytest.mark.browser
 
@@ -49,29 +49,32 @@ VISIBLE_CHAPTER_LINKS = """() => [...document.querySelectorAll(
 }).length"""
 
 
-def _open(browser, site, doc, viewport, touch=False):
-    page = browser.new_context(viewport=viewport, has_touch=touch).new_page()
-    page.set_default_timeout(PAGE_TIMEOUT_MS)
-    page.goto(f"{site}/{doc}.html", wait_until="load")
-    page.wait_for_function("!window.MathJax || (MathJax.startup && MathJax.startup.promise)")
-    page.evaluate("window.MathJax ? MathJax.startup.promise : null")
-    return page
+DESKTOP_PAGE = {"width": 1280, "height": 900}   # conftest's book_page opens pages at this size
 
 
-def test_the_menu_button_opens_the_contents_on_a_phone(browser, site):
-    page = _open(browser, site, CHAPTERS[0], PHONE, touch=True)
+def _at(page, viewport):
+    """Resize the shared page (the layout follows; nothing is reloaded)."""
+    page.set_viewport_size(viewport)
+    page.wait_for_timeout(300)
+
+
+def test_the_menu_button_opens_the_contents_on_a_phone(book_page):
+    page, _ = book_page(CHAPTERS[0])
     try:
+        _at(page, PHONE)
         assert page.evaluate(VISIBLE_CHAPTER_LINKS) == 0, "the contents show before the tap"
-        page.locator(".primary-toggle:visible").first.tap()
+        page.locator(".primary-toggle:visible").first.click()
         page.wait_for_timeout(500)
         shown = page.evaluate(VISIBLE_CHAPTER_LINKS)
         assert shown >= len(CHAPTERS) - 1, f"after the tap, {shown} chapter links in view"
     finally:
-        page.context.close()
+        page.keyboard.press("Escape")          # the drawer is a dialog: Escape closes it
+        _at(page, DESKTOP_PAGE)
 
 
-def test_the_menu_button_toggles_the_sidebar_on_a_desktop(browser, site):
-    page = _open(browser, site, CHAPTERS[0], DESKTOP)
+def test_the_menu_button_toggles_the_sidebar_on_a_desktop(book_page):
+    page, _ = book_page(CHAPTERS[0])
+    _at(page, DESKTOP)
     try:
         before = page.evaluate(VISIBLE_CHAPTER_LINKS)
         assert before >= len(CHAPTERS) - 1
@@ -83,16 +86,19 @@ def test_the_menu_button_toggles_the_sidebar_on_a_desktop(browser, site):
         page.wait_for_timeout(500)
         assert page.evaluate(VISIBLE_CHAPTER_LINKS) == before, "the sidebar did not come back"
     finally:
-        page.context.close()
+        _at(page, DESKTOP_PAGE)
 
 
-@pytest.mark.parametrize("viewport", [PHONE, DESKTOP], ids=["390px", "1280px"])
 @pytest.mark.parametrize("doc", CHAPTERS + ["book/ledger"])
-def test_nothing_is_cut_at_the_right_edge(browser, site, doc, viewport):
-    page = _open(browser, site, doc, viewport)
+def test_nothing_is_cut_at_the_right_edge(book_page, doc):
+    page, _ = book_page(doc)
+    found = {}
     try:
-        clipped = page.evaluate(CLIPPED)
+        for viewport in (PHONE, DESKTOP):
+            _at(page, viewport)
+            found[viewport["width"]] = page.evaluate(CLIPPED)
     finally:
-        page.context.close()
-    assert not clipped, f"{doc} at {viewport['width']} px: {len(clipped)} elements cut: " \
-        + "; ".join(clipped[:6])
+        _at(page, DESKTOP_PAGE)
+    for width, clipped in found.items():
+        assert not clipped, f"{doc} at {width} px: {len(clipped)} elements cut: " \
+            + "; ".join(clipped[:6])
