@@ -5,25 +5,29 @@ A user who wants the rms loads can take Barlow's series, the time-averaged load 
 directly), or simulate: sample an isotropic gust field, sweep the blades through it in the time
 domain (`simulate_gust_response`, eq. (57)) and average. The script times both at one stated
 accuracy, **1 % in the rms of Z with 95 % confidence, bias included**, for the chapter's model
-(the generic three-blade propeller with quasi-static sections, `sears="none"`; the per-line
-Sears factor has no time-domain counterpart, so no Monte Carlo can be run for it), sigma = 3
+(the generic three-blade propeller with quasi-static sections, `sears="none"`), sigma = 3
 m/s, L_u = 15 m:
 
 * series: one call on a fresh propeller (its disk integrals included); its own error is shown
   by the change when the number of lines kept is doubled (p_max 18, the default at f = 0, to 36);
-* Monte Carlo: one random Fourier mode per sample (|k| from E(k) up to K_MAX, direction uniform,
-  velocity uniform in the plane normal to k), whose mean square over one revolution is exact
-  when no pair of its lines aliases: lines p (multiples of B = 3) reach |p| ~ 2 pi k_a + 27, and
-  a mean over n_t equally spaced instants confuses lines whose difference is a multiple of
-  lcm(3, n_t), so n_t is chosen per band of |k| with lcm(3, n_t) above twice the largest line;
-  the radial nodes grow with |k| likewise. The resolution error is then estimated by doubling
-  both on a subsample, and the modes above K_MAX are bounded by their energy share times the
-  response per unit energy of the top band (an assumption, stated with the numbers: that
-  response falls from band to band). The control variate is the point approximation of each
+* Monte Carlo: one random Fourier mode per sample (|k| from E(k) up to K_MAX, direction
+  uniform), its velocity direction averaged exactly (simulate_gust_response returns all three
+  input columns z, and the mean over a unit direction uniform in the plane normal to k is (1/2)
+  z^H (I - k k^T / |k|^2) z), and the Y and Z rows averaged (sigma_Y = sigma_Z for three blades
+  in axial flight, the chapter's rotation argument); its mean square over one revolution is
+  exact when no pair of its lines aliases: lines p (multiples of B = 3) reach |p| ~ 2 pi k_a +
+  27, and a mean over n_t equally spaced instants confuses lines whose difference is a multiple
+  of lcm(3, n_t), so n_t is chosen per band of |k| with lcm(3, n_t) above twice the largest
+  line; the radial nodes grow with |k| likewise. The resolution error is then estimated by
+  doubling both on a subsample, and the modes above K_MAX are bounded by their energy share
+  times the response per unit energy of the top band (an assumption, stated with the numbers:
+  that response falls from band to band). The control variate is the point approximation of each
   mode (its exact mean is the point-approximation variance of `point_load_spectrum`), with its
   coefficient from a pilot run; the pilot and the subsample count in the Monte Carlo's time. The
-  pilot sizes the main run, and the main run is extended (same random stream) while its own
-  standard error leaves the 95 % bound above the target.
+  pilot sizes the main run and its modes are kept in the estimate (their coefficient is fitted
+  on them: a bias of order 1/n_pilot of the variance-reduction term, negligible beside 1 %); the
+  main run is extended (same random stream) while the standard error of all the modes leaves the
+  95 % bound above the target.
 
 Prints the times, the ratio, and the Monte Carlo's achieved error against the target and
 against its own 95 % bound; asserts nothing. It also prints the costs that the
@@ -60,7 +64,10 @@ def mode_terms(prop, modes, index, refine=1):
     ``index``, each band at its resolution times ``refine``; and the point approximation's."""
     sig = SIGMA / prop.tip_speed
     scale = 3 * sig**2 * modes.energy_fraction       # a real mode: mean square 3 sigma^2 fr |z|^2
-    kmag = np.linalg.norm(modes.wavevector[index], axis=1)
+    kvec = modes.wavevector[index]
+    kmag = np.linalg.norm(kvec, axis=1)
+    # E[e e^T] over a unit direction uniform in the plane normal to k: (I - k k^T/|k|^2) / 2
+    proj = 0.5 * (np.eye(3) - np.einsum("ni,nj->nij", kvec, kvec) / kmag[:, None, None] ** 2)
     band = _band_of(kmag)
     terms = np.empty(index.size)
     for b, (_, n_r, n_t) in enumerate(BANDS):
@@ -70,12 +77,13 @@ def mode_terms(prop, modes, index, refine=1):
         p_b = prop.replace(n_radial=min(400, n_r * refine))
         t1 = 2 * np.pi * np.arange(n_t * refine) / (n_t * refine)
         for i in range(0, sel.size, BLOCK):
-            rows = index[sel[i:i + BLOCK]]
-            z = np.einsum("njt,nj->nt", pr.simulate_gust_response(
-                p_b, modes.wavevector[rows], 0.0, t1)[:, 2], modes.direction[rows])
-            terms[sel[i:i + BLOCK]] = scale * np.mean(np.abs(z) ** 2, -1)
-    A_Z = pr.point_lines(prop)[1][2, :, 0]                # B = 3, axial flight: the p = 0 line
-    control = scale * np.abs(modes.direction[index] @ A_Z) ** 2
+            rows = sel[i:i + BLOCK]
+            z = pr.simulate_gust_response(p_b, modes.wavevector[index[rows]], 0.0,
+                                          t1)[:, 1:3]                    # (n, Y|Z, 3, t)
+            quad = np.einsum("nrit,nij,nrjt->n", np.conj(z), proj[rows], z).real
+            terms[rows] = scale * quad / (2 * n_t * refine)          # mean of Y and Z, over t
+    A_YZ = pr.point_lines(prop)[1][1:3, :, 0]              # B = 3, axial flight: the p = 0 line
+    control = scale * 0.5 * np.einsum("ri,nij,rj->n", A_YZ.conj(), proj, A_YZ).real
     return terms, control, kmag
 
 
@@ -102,10 +110,11 @@ def main():
 
     t0 = time.process_time()                  # the Monte Carlo's clock: pilot and checks too
     # pilot: the scatter per mode and the control variate's coefficient
-    n_pilot = 2000
+    n_pilot = 600                 # sizes the main run; its modes are kept in the estimate
     pilot = random_fourier_modes(n_pilot, sig, ell, K_MAX, np.random.default_rng(1))
     terms, control, kmag = mode_terms(prop, pilot, np.arange(n_pilot))
-    mean_c = pilot.energy_fraction * point_var    # exact mean of the control (E[e e^T] = I / 3)
+    # exact mean of the control: over the sphere E[(I - k k^T) / 2] = I / 3, and Y_v = Z_w
+    mean_c = pilot.energy_fraction * point_var
     beta = np.cov(terms, control)[0, 1] / control.var(ddof=1)
     cv_plain = terms.std() / terms.mean()
     cv = (terms - beta * control).std() / terms.mean()
@@ -130,26 +139,28 @@ def main():
           f" %, times the top band's response: {100 * trunc:.4f} % of the variance; bias bound "
           f"{100 * bias_rms:.3f} % in rms")
     se_var_target = 2 * (RMS_TARGET - bias_rms) / Z95   # |bias| + 1.96 se_rms <= 1 % in rms
-    n_need = int(np.ceil((cv / se_var_target) ** 2))
+    n_need = max(n_pilot, int(np.ceil((cv / se_var_target) ** 2)))
     print(f"    one mode's relative scatter {cv_plain:.3f}, with the point-approximation control "
           f"variate {cv:.3f} (coefficient {beta:.3f}; the control's pilot mean / its exact mean "
           f"{control.mean() / mean_c:.3f}); the target needs a variance standard error "
-          f"of {100 * se_var_target:.3f} %, i.e. {n_need} modes")
+          f"of {100 * se_var_target:.3f} %, i.e. {n_need} modes, the pilot's {n_pilot} included")
 
     # the main run; if its own standard error says the pilot's scatter was too low, more modes
     # are drawn from the same stream until the 95 % bound meets the target (the run is sized on
     # its standard error alone, never on its distance from the series)
     rng = np.random.default_rng(2)
-    y = np.empty(0)
+    y = terms - beta * (control - mean_c)               # the pilot's modes are kept
     while True:
-        more = random_fourier_modes(n_need - y.size, sig, ell, K_MAX, rng)
-        t_n, c_n, _ = mode_terms(prop, more, np.arange(more.wavevector.shape[0]))
-        y = np.concatenate([y, t_n - beta * (c_n - more.energy_fraction * point_var)])
+        if y.size < n_need:
+            more = random_fourier_modes(n_need - y.size, sig, ell, K_MAX, rng)
+            t_n, c_n, _ = mode_terms(prop, more, np.arange(more.wavevector.shape[0]))
+            y = np.concatenate([y, t_n - beta * (c_n - more.energy_fraction * point_var)])
         mean, se = y.mean(), y.std() / math.sqrt(y.size)
         bound = bias_rms + Z95 * 0.5 * se / mean
         if bound <= RMS_TARGET:
             break
-        n_need = int(np.ceil(y.size * (Z95 * 0.5 * se / mean / (RMS_TARGET - bias_rms)) ** 2))
+        n_need = max(y.size + 1, int(np.ceil(
+            y.size * (Z95 * 0.5 * se / mean / (RMS_TARGET - bias_rms)) ** 2)))
     t_mc = time.process_time() - t0
     rms_err = math.sqrt(mean / var) - 1
     verdict = "within" if abs(rms_err) <= RMS_TARGET else "over"
