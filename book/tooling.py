@@ -225,29 +225,12 @@ def lint(chapter_paths: list[Path], outdir: Path = LINT_DIR) -> int:
 SOLUTION_HIDDEN = {"outputs_hidden": True, "source_hidden": True}
 
 
-def solution_code_cells(notebook) -> list:
-    """The code cells of ``notebook`` that lie inside an exercise's solution (between a
-    ``{solution-start}`` and its ``{solution-end}``)."""
-    from classroom.student import END, START
-
-    found, inside = [], False
-    for cell in notebook.cells:
-        if cell.cell_type == "code":
-            if inside:
-                found.append(cell)
-            continue
-        for line in cell.source.splitlines():
-            if START.match(line.strip()):
-                inside = True
-            elif END.match(line.strip()):
-                inside = False
-    return found
-
-
 def canonical_text(chapter: Path) -> str:
     """The chapter as jupytext writes it back (what JupyterLab saves), with every solution's
     code cells collapsed in JupyterLab (`SOLUTION_HIDDEN`)."""
     import jupytext
+
+    from classroom.student import solution_code_cells
 
     notebook = jupytext.read(chapter, fmt="md:myst")
     for cell in solution_code_cells(notebook):

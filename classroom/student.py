@@ -138,20 +138,26 @@ def strip_solutions(notebook):
     return out
 
 
-def solution_code(notebook) -> list[str]:
-    """The sources of the code cells that lie inside solutions of a chapter notebook."""
-    sources, inside = [], False
+def solution_code_cells(notebook) -> list:
+    """The code cells of a chapter notebook that lie inside an exercise's solution (between a
+    ``{solution-start}`` and its ``{solution-end}``)."""
+    found, inside = [], False
     for cell in notebook.cells:
         if cell.cell_type == "code":
-            if inside and cell.source.strip():
-                sources.append(cell.source)
+            if inside:
+                found.append(cell)
             continue
         for line in cell.source.splitlines():
             if START.match(line.strip()):
                 inside = True
             elif END.match(line.strip()):
                 inside = False
-    return sources
+    return found
+
+
+def solution_code(notebook) -> list[str]:
+    """The sources of the code cells that lie inside solutions of a chapter notebook."""
+    return [cell.source for cell in solution_code_cells(notebook) if cell.source.strip()]
 
 
 def write_handouts(outdir: Path, chapters: list[Path]) -> list[Path]:

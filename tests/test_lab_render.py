@@ -16,8 +16,9 @@ import re
 import jupytext
 import pytest
 
-from book import lab_drag, tooling
+from book import lab_drag
 from book.browser import chromium
+from classroom.student import solution_code_cells
 from tests.helpers import ROOT
 
 pytestmark = [pytest.mark.lab, pytest.mark.server]
@@ -66,7 +67,7 @@ def lab_pages():
 
 
 def _solution_cells(doc: str) -> int:
-    return len(tooling.solution_code_cells(jupytext.read(ROOT / doc, fmt="md:myst")))
+    return len(solution_code_cells(jupytext.read(ROOT / doc, fmt="md:myst")))
 
 
 @pytest.mark.parametrize("doc", CHAPTERS)
