@@ -179,7 +179,7 @@ def run_session(names, log=print) -> list[dict]:
                 page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
                 lab_drag.run_all(page)
                 page.wait_for_function("""() => {
-                    const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
+                    const p = [...document.querySelectorAll('""" + lab_drag.CODE_PROMPTS + """')]
                       .map(e => e.textContent);
                     const box = document.querySelector('.bench-box');
                     return p.length > 0 && p.every(t => /\\[\\d+\\]/.test(t)) && box

@@ -59,6 +59,11 @@ LAB_SETTINGS = {
         "fetchNews": "false", "checkForUpdates": False},
 }
 
+#: The execution prompts of a notebook's code cells in Lab. A collapsed cell (a solution's,
+#: whose input and output are hidden) shows a placeholder with a prompt of its own, which never
+#: shows an execution count; it is left out.
+CODE_PROMPTS = ".jp-CodeCell .jp-InputPrompt:not(.jp-Placeholder-prompt)"
+
 PROBE_JS = """
 (box) => {
   const img = box.querySelector('img.widget-image');
@@ -293,8 +298,8 @@ def run_all(page, attempts: int = 4) -> None:
         page.locator(".lm-MenuBar-itemLabel", has_text="Run").first.click()
         page.locator(".lm-Menu-itemLabel", has_text="Run All Cells").first.click()
         try:
-            page.wait_for_function("""() => [...document.querySelectorAll(
-                '.jp-CodeCell .jp-InputPrompt')].some(e => /\\[(\\*|\\d+)\\]/.test(
+            page.wait_for_function(f"""() => [...document.querySelectorAll(
+                '{CODE_PROMPTS}')].some(e => /\\[(\\*|\\d+)\\]/.test(
                 e.textContent))""", timeout=20_000, polling=250)
             return
         except Exception:  # playwright's TimeoutError: try the menu again
@@ -320,11 +325,11 @@ def run_session(chapters=None, log=print) -> list[dict]:
             page.goto(f"{base}/lab/tree/{rel}?reset&token={token}", wait_until="load")
             page.locator(".jp-Notebook .jp-Cell").first.wait_for(timeout=120_000)
             run_all(page)
-            page.wait_for_function("""() => {
-                const p = [...document.querySelectorAll('.jp-CodeCell .jp-InputPrompt')]
+            page.wait_for_function(f"""() => {{
+                const p = [...document.querySelectorAll('{CODE_PROMPTS}')]
                   .map(e => e.textContent);
                 return p.length > 0 && p.every(t => /\\[\\d+\\]/.test(t))
-                  && document.querySelector('img.widget-image') !== null; }""",
+                  && document.querySelector('img.widget-image') !== null; }}""",
                                    timeout=600_000, polling=500)
             t_run = time.monotonic() - t_open
             box = page.locator("img.widget-image").first.locator(

@@ -26,11 +26,12 @@ pytestmark = [pytest.mark.lab, pytest.mark.server]
 CHAPTERS = ["chapters/02-random-processes.md", "chapters/04-modes.md"]
 RAW = [(":class:", re.compile(r"(?m)^:class:")), (":label:", re.compile(r"(?m)^:label:")),
        ("{cite}", re.compile(r"\{cite\}")), ("{ref}", re.compile(r"\{(ref|numref|doc)\}")),
-       ("(label)=", re.compile(r"(?m)^\([\w-]+\)=\s*$")), ("$...$", re.compile(r"\$[^$\n]+\$"))]
+       # a MyST target names its label in ASCII (rendered math can print "(Δt)=")
+       ("(label)=", re.compile(r"(?m)^\([A-Za-z0-9_-]+\)=\s*$")),
+       ("$...$", re.compile(r"\$[^$\n]+\$"))]
 STATE = """() => ({
-  markdown: [...document.querySelectorAll('.jp-MarkdownCell .jp-RenderedMarkdown, '
-                                          + '.jp-MarkdownCell .jp-RenderedMySTMarkdown')]
-              .map(e => e.innerText),
+  markdown: [...document.querySelectorAll('.jp-MarkdownCell')].map(e => e.innerText)
+              .filter(t => t.trim()),
   rendered: document.querySelectorAll('.jp-MarkdownCell').length,
   collapsed: document.querySelectorAll('.jp-CodeCell .jp-InputPlaceholder').length,
   openSolutions: [...document.querySelectorAll('.jp-MarkdownCell details')]
@@ -59,7 +60,12 @@ def lab_pages():
             page.wait_for_function(
                 f"""() => document.querySelectorAll('.jp-CodeCell .jp-InputPlaceholder')
                       .length >= {expected}""", timeout=120_000, polling=500)
-            page.wait_for_timeout(2000)   # let the last Markdown cells render
+            # Lab renders a Markdown cell when it comes into view: scroll through them all
+            cells = page.locator(".jp-MarkdownCell")
+            for k in range(cells.count()):
+                cells.nth(k).scroll_into_view_if_needed()
+                page.wait_for_timeout(150)
+            page.wait_for_timeout(1000)
             found[doc] = page.evaluate(STATE)
             page.close()
         browser.close()
@@ -74,9 +80,10 @@ def _solution_cells(doc: str) -> int:
 def test_no_raw_myst_in_the_rendered_markdown(lab_pages, doc):
     state = lab_pages[doc]
     assert len(state["markdown"]) >= 0.9 * state["rendered"], "Markdown cells not rendered"
-    raw = [(name, k) for k, text in enumerate(state["markdown"])
-           for name, pattern in RAW if pattern.search(text)]
-    assert not raw, f"{doc}: raw MyST in rendered cells (construct, cell): {raw[:8]}"
+    raw = [(name, text[max(0, m.start() - 40):m.end() + 40])
+           for text in state["markdown"] for name, pattern in RAW
+           for m in [pattern.search(text)] if m]
+    assert not raw, f"{doc}: raw MyST in rendered cells (construct, context): {raw[:8]}"
 
 
 @pytest.mark.parametrize("doc", CHAPTERS)
