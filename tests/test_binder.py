@@ -200,3 +200,23 @@ def test_post_build_gives_the_python_kernel_one_blas_thread(tmp_path):
                    check=True, capture_output=True, timeout=60)
     spec = KernelSpecManager(kernel_dirs=[str(kernels)]).get_kernel_spec("python3")
     assert spec.env == {"OPENBLAS_NUM_THREADS": "2", "OTHER": "x"}
+
+
+def test_the_build_lock_holds_every_extension_the_book_loads():
+    """Each Sphinx extension `book/_config.yml` names comes from a distribution pinned in
+    environment.txt (a venv that once installed it would hide its absence from the lock)."""
+    import importlib.metadata
+
+    import yaml
+
+    config = yaml.safe_load((ROOT / "book" / "_config.yml").read_text())
+    extensions = config["sphinx"].get("extra_extensions", [])
+    providers = importlib.metadata.packages_distributions()
+    pins = _pins(_requirements(ROOT / "environment.txt"))
+    missing = {}
+    for extension in extensions:
+        top = extension.split(".")[0]
+        names = {re.sub(r"[-_.]+", "-", d).lower() for d in providers.get(top, [])}
+        if not names & set(pins):
+            missing[extension] = sorted(names)
+    assert extensions and not missing, f"extensions whose distribution is not locked: {missing}"
