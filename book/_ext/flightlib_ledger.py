@@ -3,14 +3,15 @@
 Loading the extension sets ``FLIGHTLIB_LEDGER_DIR`` to the build folder's ``ledger/`` (beside
 ``_build``), so the kernels that execute the chapters record their checks there
 (``flightlib.checks`` records only when asked). The ``{reproduction-ledger}`` directive turns
-those records into one table per chapter: what is compared, the kind of check, what backs it
-(for a source check the source's words that print the number and where; for a reconstruction
-the reference of the restored value; for a cross-check the independent route), the expected
-and the computed value and whether the check passed, and counts per kind. The page is read
-after all other documents (which the notebook executor runs as it reads them) and on every
-build. It is made from one complete execution: a chapter of the table of contents whose ledger
-is missing, or was recorded from other code than the chapter's current code cells, fails the
-build with a message that names it.
+those records into one table per chapter, of four columns so that it fits the book's column:
+what is compared, with the kind of check and what backs it (for a source check the source's
+words that print the number and where; for a reconstruction the reference of the restored
+value; for a cross-check the independent route); the expected and the computed value; and the
+difference and the tolerance (a failed check says so there; the count of passed checks heads
+each table). The page is read after all other documents (which the notebook executor runs as it
+reads them) and on every build. It is made from one complete execution: a chapter of the table
+of contents whose ledger is missing, or was recorded from other code than the chapter's current
+code cells, fails the build with a message that names it.
 """
 
 from __future__ import annotations
@@ -106,17 +107,17 @@ class ReproductionLedger(SphinxDirective):
             lines += ["", f"## {{doc}}`/{doc}`", "",
                       f"{len(rows)} checks ({by_kind}), {sum(r['passed'] for r in rows)} "
                       "passed.", "",
-                      "| # | compared | kind | backed by | expected | computed | "
-                      "difference, tolerance | result |",
-                      "|---|---|---|---|---|---|---|---|"]
+                      "| # | what is compared; its kind and what backs it | expected; computed | "
+                      "difference; tolerance |",
+                      "|---|---|---|---|"]
             for k, r in enumerate(rows, start=1):
-                tol = f"rtol {r['rtol']:g}" + (f", atol {r['atol']:g}" if r["atol"] else "")
+                tol = f"rtol {r['rtol']:.3g}" + (f", atol {r['atol']:.3g}" if r["atol"] else "")
                 dev = r.get("deviation")
                 dev = "-" if dev is None else f"{dev:.2g}"
-                lines.append(f"| {k} | {_cell(r['label'])} | {r['kind']} | {_backing(r)} | "
-                             f"{_short(r['expected'])} | {_short(r['computed'])} | "
-                             f"{dev}; {tol} | "
-                             f"{'passed' if r['passed'] else '**FAILED**'} |")
+                verdict = "" if r["passed"] else " **FAILED**"
+                lines.append(f"| {k} | **{_cell(r['label'])}**; *{r['kind']}*: {_backing(r)} | "
+                             f"{_short(r['expected'])}; {_short(r['computed'])} | "
+                             f"{dev}; {tol}{verdict} |")
         parts = "; ".join(f"{counts[kind]} {KIND_WORDS[kind]}" for kind in KINDS)
         summary = nodes.paragraph(text=f"{total} checks recorded across {len(ledgers)} "
                                        f"chapters: {parts}. {passed} passed, "
