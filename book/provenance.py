@@ -19,7 +19,8 @@ The rules
 * A source check's ``expected`` is a literal number (or a list/tuple of them), and each
   number, as typed, is written in ``quote`` (a complex literal ``-0.373 + 0.889j`` by its parts).
   The quote has at most ``QUOTE_WORDS`` words and, whitespace aside, occurs in one of the source
-  texts (``$FLIGHTLIB_SOURCES``, default ``../shared/seeds`` beside the repository).
+  texts: the scanned excerpts, which are not part of the repository (they are the publishers'
+  texts); ``$FLIGHTLIB_SOURCES`` names their folder where a maintainer has them.
 * Prose numbers: in each markdown cell, outside math, code spans, directive options, labels,
   citations and link targets, every number with a decimal point or an exponent, and every
   number written as a percentage (``%``, "per cent") or a multiple ("times", "-fold", "x"),
@@ -139,9 +140,12 @@ def normalise(text: str) -> str:
 
 
 def source_texts(folder: Path | None = None) -> list[str] | None:
-    """The source texts, whitespace folded; None when the folder is not there."""
+    """The source texts (``*.txt`` in ``folder``, default ``$FLIGHTLIB_SOURCES``), whitespace
+    folded; None when no folder is given or it is not there."""
     if folder is None:
-        folder = Path(os.environ.get("FLIGHTLIB_SOURCES", ROOT.parent / "shared" / "seeds"))
+        folder = os.environ.get("FLIGHTLIB_SOURCES", "").strip()
+        if not folder:
+            return None
     if not Path(folder).is_dir():
         return None
     return [normalise(p.read_text(errors="replace")) for p in sorted(Path(folder).glob("*.txt"))]
@@ -444,7 +448,8 @@ def main(argv: list[str]) -> int:
     executed = Path(argv[1]) if len(argv) == 2 else executed_notebook(chapter)
     sources = source_texts()
     if sources is None:
-        print("source texts not found (set FLIGHTLIB_SOURCES): quotes not looked up",
+        print("source texts not given (set FLIGHTLIB_SOURCES to their folder): quotes not "
+              "looked up",
               file=sys.stderr)
     problems = (check_problems(chapter, sources) + notes_problems(chapter)
                 + prose_problems(chapter, executed))

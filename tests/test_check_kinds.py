@@ -34,8 +34,9 @@ def test_every_check_says_what_backs_it(chapter):
     assert not problems, "\n".join(map(str, problems))
 
 
-@pytest.mark.skipif(SOURCES is None, reason="the source texts (../shared/seeds or "
-                                            "$FLIGHTLIB_SOURCES) are not on this machine")
+@pytest.mark.skipif(SOURCES is None, reason="the source texts are not in the repository; set "
+                                            "FLIGHTLIB_SOURCES to their folder to look the "
+                                            "quotes up")
 @pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
 def test_every_source_quote_is_in_the_sources(chapter):
     problems = [p for p in provenance.check_problems(chapter, sources=SOURCES)
