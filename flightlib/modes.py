@@ -40,6 +40,7 @@ __all__ = [
     "lateral_input_matrix",
     "state_matrix",
     "stability_quartic",
+    "quasi_static_phugoid",
     "longitudinal_quartic",
     "damping_and_frequency",
     "quadratic_roots",
@@ -701,6 +702,51 @@ def phugoid_approximation(derivatives: LongitudinalDerivatives) -> tuple[float, 
         raise ValueError("derivatives need U0 > 0 and Z_u < 0 for a phugoid approximation")
     w = np.sqrt(-d.g * d.Z_u / d.U0)
     return float(-d.X_u / (2 * w)), float(w)
+
+
+def quasi_static_phugoid(A, g: float = G) -> tuple[float, dict, float]:
+    """The phugoid with w and q quasi-static, from McLean's longitudinal matrix A (3.8).
+
+    With the w, q pair's stiffness omega_sp^2 = Z_w M~_q - U M~_w (U = U0 + Z_q, the (2,3)
+    element), omega_ph^2 = g (Z_u M~_w - M~_u Z_w) / omega_sp^2 = a4 / omega_sp^2. For
+    M~_u = 0 the damping is 2 zeta omega_ph = -X_u + M~_q X_w Z_u / omega_sp^2
+    - a1 omega_ph^2 / omega_sp^2 (the drag through X_w of the angle of attack the speed changes
+    induce, and the short period's finite lag); with M~_u != 0 those parts do not hold.
+
+    Returns
+    -------
+    omega_ph : float
+        Natural frequency [rad/s].
+    damping_parts : dict
+        The three parts of 2 zeta omega_ph, for M~_u = 0 only: ``"-X_u"``,
+        ``"drag through X_w"``, ``"short-period lag"`` [1/s].
+    stiffness : float
+        omega_sp^2 of the w, q pair [1/s^2].
+
+    Examples
+    --------
+    >>> A = [[-0.01, 0.0, 0.0, -10.0], [-0.2, -1.0, 100.0, 0.0],
+    ...      [0.0, -0.01, -1.0, 0.0], [0.0, 0.0, 1.0, 0.0]]
+    >>> round(quasi_static_phugoid(A, g=10.0)[0], 4)   # sqrt(10 * 0.002 / 2)
+    0.1
+    """
+    A = as_square_matrix(A, "A")
+    if A.shape != (4, 4):
+        raise ValueError(f"A must be the 4x4 longitudinal matrix (u, w, q, theta), got "
+                         f"{A.shape}")
+    g = as_scalar(g, "g", positive=True)
+    Xu, Xw, Zu, Zw, U = A[0, 0], A[0, 1], A[1, 0], A[1, 1], A[1, 2]
+    Mu, Mw, Mq = A[2, 0], A[2, 1], A[2, 2]
+    stiff = Zw * Mq - U * Mw
+    square = g * (Zu * Mw - Mu * Zw) / stiff if stiff > 0 else -1.0
+    if square <= 0:
+        raise ValueError("A has no quasi-static phugoid: the w, q pair must be statically "
+                         "stable and a4 / omega_sp^2 positive")
+    omega = float(np.sqrt(square))
+    a1 = stability_quartic(A)[1]
+    parts = {"-X_u": float(-Xu), "drag through X_w": float(Mq * Xw * Zu / stiff),
+             "short-period lag": float(-a1 * omega**2 / stiff)}
+    return omega, parts, float(stiff)
 
 
 def lanchester_phugoid(U0: float, g: float = G) -> tuple[float, float]:

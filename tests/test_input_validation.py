@@ -357,6 +357,8 @@ add(aircraft.etkin_longitudinal_to_mclean,
 add(aircraft.primed_lateral, dict(L=1.0, N=0.5, Ix=2.0, Iz=1.0, Izx=0.1),
     positive=("Ix", "Iz"))
 add(aircraft.tuck_example, dict(M_u=-2.0e-3))
+add(modes.quasi_static_phugoid, dict(A=modes.longitudinal_matrix(aircraft.b747_longitudinal()),
+                                     g=9.81), square=("A",), positive=("g",))
 add(aircraft.third_oscillatory_example, dict(M_w=0.0048))
 
 

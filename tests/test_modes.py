@@ -292,3 +292,19 @@ def test_bad_inputs_name_the_argument():
         M.transfer_function(M.state_space(CONV), "alpha", "delta_E")
     with pytest.raises(ValueError, match="zeta|omega_n"):
         M.quadratic_roots(0.5, 0.0)
+
+
+def test_quasi_static_phugoid_is_the_quartics_a4_over_the_short_period_stiffness():
+    """omega_ph^2 = a4 / omega_sp^2 with M~_u kept (an identity of the coefficients, to
+    rounding), and the damping parts are the closed forms of the matrix elements."""
+    from flightlib.aircraft import b747_longitudinal
+
+    A = M.longitudinal_matrix(b747_longitudinal())
+    omega, parts, stiff = M.quasi_static_phugoid(A)
+    a = M.stability_quartic(A)
+    assert stiff == pytest.approx(A[1, 1] * A[2, 2] - A[1, 2] * A[2, 1], rel=1e-15)
+    assert omega**2 == pytest.approx(a[4] / stiff, rel=1e-12)   # np.poly's rounding, ~1e-15
+    assert parts["-X_u"] == -A[0, 0]
+    assert parts["short-period lag"] == pytest.approx(-a[1] * omega**2 / stiff, rel=1e-15)
+    with pytest.raises(ValueError, match="4x4"):
+        M.quasi_static_phugoid(np.eye(3))
