@@ -48,7 +48,7 @@ import numpy as np
 from ._validation import as_choice, as_flag, as_scalar
 
 __all__ = ["KINDS", "QUOTE_WORDS", "Check", "code_fingerprint", "for_chapter", "ledger_dir",
-           "quote_numbers", "read_ledger"]
+           "quote_numbers", "read_answers", "read_ledger"]
 
 #: The kinds of recorded check: a number the source prints, a value the chapter restored, and
 #: two independent routes.
@@ -160,6 +160,7 @@ def for_chapter(chapter: str, *, record: bool | None = None):
         raise ValueError("record=True needs FLIGHTLIB_LEDGER_DIR, the folder of the ledger")
     path = folder / f"{chapter}.json" if record else None
     entries: list[dict] = []
+    answers: dict[str, dict] = {}
     source = Path.cwd() / f"{chapter}.md"
     fingerprint = code_fingerprint(source) if record and source.is_file() else None
 
@@ -167,7 +168,7 @@ def for_chapter(chapter: str, *, record: bool | None = None):
         path.parent.mkdir(parents=True, exist_ok=True)
         partial = path.with_suffix(".json.part")
         partial.write_text(json.dumps({"chapter": chapter, "fingerprint": fingerprint,
-                                       "checks": entries}, indent=1))
+                                       "checks": entries, "answers": answers}, indent=1))
         partial.replace(path)  # a reader never sees a half-written file
 
     if record:
@@ -239,7 +240,49 @@ def for_chapter(chapter: str, *, record: bool | None = None):
                                  f"({ref_text}; rtol={rtol}, atol={atol})")
         return result
 
+    def answer(exercise: str, value, *, rtol: float | None = None, atol: float | None = None,
+               reason: str):
+        """Print the result of ``exercise`` (its number as the book prints it, e.g. "2.1")
+        and record it, with the tolerance a student's value is checked to and the reason for
+        it (the precision the exercise asks for), for `flightlib.answers.check_answer`."""
+        from .answers import EXERCISE, answer_text, exercise_id
+
+        exercise = exercise_id(exercise)
+        prefix = chapter.split("-")[0]     # "02" of "02-random-processes"
+        if prefix.isdigit() and int(prefix) != int(EXERCISE.fullmatch(exercise)["chapter"]):
+            raise ValueError(f"exercise {exercise!r} is not an exercise of chapter {chapter!r}")
+        value = as_scalar(value, "value")
+        rtol_ = 0.0 if rtol is None else as_scalar(rtol, "rtol", nonnegative=True)
+        atol_ = 0.0 if atol is None else as_scalar(atol, "atol", nonnegative=True)
+        if rtol_ == 0.0 and atol_ == 0.0:
+            raise ValueError("give rtol or atol: the tolerance the exercise asks for")
+        reason = _text(reason, "reason")
+        if record:
+            answers[exercise] = {"value": value, "rtol": rtol_, "atol": atol_, "reason": reason,
+                                 "printed": answer_text(value)}
+            write()
+        print(f"Answer to exercise {exercise}: {answer_text(value)}")
+        return value
+
+    check.answer = answer
     return check
+
+
+def read_answers(folder: Path | None = None) -> dict[str, dict]:
+    """Every chapter's recorded answers, ``{"2.1": {"value", "rtol", "atol", "reason",
+    "printed", "chapter"}}``, from the ledger files of ``folder`` (default :func:`ledger_dir`)."""
+    if folder is None:
+        folder = ledger_dir()
+        if folder is None:
+            raise ValueError("folder not given and FLIGHTLIB_LEDGER_DIR not set")
+    if not isinstance(folder, (str, os.PathLike)) or not Path(folder).is_dir():
+        raise ValueError(f"folder must be an existing directory, got {folder!r}")
+    out: dict[str, dict] = {}
+    for path in sorted(Path(folder).glob("*.json")):
+        data = json.loads(path.read_text())
+        for exercise, entry in data.get("answers", {}).items():
+            out[exercise] = {**entry, "chapter": data["chapter"]}
+    return out
 
 
 def read_ledger(folder: Path | None = None) -> list[dict]:

@@ -19,7 +19,8 @@ from ._validation import as_array, as_choice, as_flag, as_int, as_scalar
 
 __all__ = ["PALETTE", "LINESTYLES", "line_cycle", "label", "splane", "stem_lines",
            "mark_unstable_region", "DIAGRAM_FONTSIZE", "Block", "Arrow", "block", "arrow",
-           "polyline_arrow"]
+           "polyline_arrow", "COLUMN_WIDTH", "COLUMN_PX", "MIN_TEXT_PX", "BOOK_RC",
+           "panels", "drawn_text_sizes", "text_px", "book_png", "show_book_figures"]
 
 #: Line colours that stay apart for readers with colour-vision deficiency: the blue,
 #: vermillion, bluish green and reddish purple of Okabe & Ito's colour-universal-design
@@ -456,3 +457,129 @@ def polyline_arrow(ax, points, *, color="black", linewidth: float = 1.4,
                             zorder=2)
     ax.add_patch(patch)
     return patch
+
+
+# ---- Figures sized for the book's column ---------------------------------------------------
+
+#: Width of a figure that fills the book's text column [in] at the figures' 100 dpi: the
+#: column is 688 CSS px wide in a 1280 px window, and a saved figure's tight bounding box adds
+#: about 0.1 in, so a 6.7 in figure is shown at its natural size (scale 1).
+COLUMN_WIDTH = 6.7
+#: Width of the book's text column [CSS px] in a 1280 px window (sphinx-book-theme 1.3).
+COLUMN_PX = 688
+#: The smallest text a figure may show at the column width on a desktop [CSS px].
+MIN_TEXT_PX = 11.0
+#: The font sizes [pt] a chapter gives its figures (``plt.rcParams.update(BOOK_RC)``): at 100
+#: dpi and scale 1 the smallest, 9 pt, is 12.5 CSS px.
+BOOK_RC = {"figure.dpi": 100, "savefig.dpi": "figure", "font.size": 10.0,
+           "axes.titlesize": 10.0, "axes.labelsize": 10.0, "xtick.labelsize": 9.0,
+           "ytick.labelsize": 9.0, "legend.fontsize": 9.0, "legend.title_fontsize": 9.0,
+           "figure.titlesize": 11.0}
+#: The PNG text chunks a book figure carries (read by the book's figure test).
+TEXT_KEY, DPI_KEY = "flightlib:smallest-text-pt", "flightlib:dpi"
+
+
+def panels(n: int, *, ncols: int = 2, height: float = 2.6, width: float = COLUMN_WIDTH,
+           **subplot_kw):
+    """A pyplot figure of ``n`` panels in rows of at most ``ncols``, as wide as the column.
+
+    A three-panel figure is two rows (two panels, then one); a panel left over in the last
+    row is removed. ``height`` is each row's height [in]; ``subplot_kw`` go to
+    ``plt.subplots`` (``sharex``, ``width_ratios`` ...; the layout is ``"constrained"``
+    unless given).
+
+    Returns
+    -------
+    (Figure, list of Axes)
+        The axes in reading order, ``n`` of them.
+
+    Examples
+    --------
+    >>> import matplotlib
+    >>> matplotlib.use("Agg")
+    >>> fig, axes = panels(3)
+    >>> len(axes), fig.get_size_inches().round(2).tolist()
+    (3, [6.7, 5.2])
+    """
+    import matplotlib.pyplot as plt
+
+    n = as_int(n, "n", low=1, high=12)
+    ncols = as_int(ncols, "ncols", low=1, high=4)
+    height = as_scalar(height, "height", positive=True)
+    width = as_scalar(width, "width", positive=True)
+    cols = min(n, ncols)
+    rows = -(-n // cols)
+    subplot_kw.setdefault("layout", "constrained")
+    fig, grid = plt.subplots(rows, cols, figsize=(width, height * rows), squeeze=False,
+                             **subplot_kw)
+    axes = list(grid.ravel())
+    for ax in axes[n:]:
+        ax.remove()
+    return fig, axes[:n]
+
+
+def drawn_text_sizes(fig) -> list[float]:
+    """Font sizes [pt] of every non-empty text a full draw of ``fig`` draws (tick labels,
+    labels, titles, legends, annotations), in drawing order."""
+    from matplotlib.figure import Figure
+
+    if not isinstance(fig, Figure):
+        raise TypeError(f"fig must be a matplotlib Figure, got {type(fig).__name__}")
+    sizes: list[float] = []
+    original = Text.draw
+
+    def draw(self, renderer):
+        original(self, renderer)
+        if self.get_visible() and self.get_text().strip() and self.get_alpha() != 0:
+            sizes.append(float(self.get_fontsize()))
+
+    Text.draw = draw
+    try:
+        fig.canvas.draw()
+    finally:
+        Text.draw = original
+    return sizes
+
+
+def text_px(fig, smallest_pt: float | None = None, *, shown_px: float = COLUMN_PX,
+            natural_px: float | None = None) -> float:
+    """The smallest text of ``fig`` in CSS px when its image is shown ``shown_px`` wide (never
+    wider than its natural width, as the book's images): ``pt * dpi / 72 * scale``."""
+    pt = min(drawn_text_sizes(fig), default=np.inf) if smallest_pt is None else smallest_pt
+    natural = fig.get_figwidth() * fig.dpi if natural_px is None else natural_px
+    return pt * fig.dpi / 72 * min(1.0, shown_px / natural)
+
+
+def book_png(fig, **savefig_kw) -> bytes:
+    """``fig`` as PNG bytes (tight bounding box) carrying its smallest drawn text size and
+    its dpi in text chunks (`TEXT_KEY`, `DPI_KEY`), which the book's figure test reads."""
+    from io import BytesIO
+
+    smallest = min(drawn_text_sizes(fig), default=0.0)
+    buffer = BytesIO()
+    savefig_kw.setdefault("bbox_inches", "tight")
+    fig.savefig(buffer, format="png", metadata={TEXT_KEY: f"{smallest:.2f}",
+                                                DPI_KEY: f"{fig.dpi:g}"}, **savefig_kw)
+    return buffer.getvalue()
+
+
+def show_book_figures(shell=None) -> None:
+    """Show this notebook's pyplot figures as `book_png` images (call it in the setup cell,
+    after ``import matplotlib.pyplot``). Outside IPython it does nothing."""
+    if shell is None:
+        try:
+            from IPython import get_ipython
+        except ImportError:  # pragma: no cover - IPython is a dependency
+            return
+        shell = get_ipython()
+    if shell is None:
+        return
+    import matplotlib.pyplot  # noqa: F401 - activates the inline backend's formatter first
+    from matplotlib.figure import Figure
+
+    def formatter(fig):
+        if not fig.axes and not fig.lines:   # as matplotlib-inline: an empty figure is not shown
+            return None
+        return book_png(fig)
+
+    shell.display_formatter.formatters["image/png"].for_type(Figure, formatter)

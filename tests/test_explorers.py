@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 from flightlib.explorers import Control, all_explorers
+from flightlib.explorers._base import MIN_FRAMES
 
 CLASSES = all_explorers()
 
@@ -69,7 +70,7 @@ def test_widget_builds(explorer):
 
 def test_sweep_is_an_html_animation(explorer):
     first = next(c for c in explorer.controls if c.kind != "choice")
-    html = explorer.sweep(first.name, first.grid(3)).data
+    html = explorer.sweep(first.name, first.grid(MIN_FRAMES)).data
     assert "<input" in html and "anim" in html.lower()
     assert explorer.update() is None
 
@@ -196,7 +197,7 @@ def test_live_figure_at_rest_is_the_static_sweep_frame(explorer):
 
     control = _first_slider(explorer)
     value = _values_along(control, 3)[1]
-    html = explorer.sweep(control.name, [value]).data
+    html = explorer.sweep(control.name, [value] * MIN_FRAMES).data
     match = re.search(r'data:image/png;base64,([^"]+)"', html)
     assert match, "no PNG frame in the sweep"
     sweep = _pixels(base64.b64decode(re.sub(r"[\\\s]", "", match.group(1))))
@@ -340,3 +341,28 @@ def test_glyph_cache_is_off_on_an_untested_matplotlib(monkeypatch):
     assert ".".join(matplotlib.__version__.split(".")[:2]) in TESTED_MATPLOTLIB
     monkeypatch.setattr(matplotlib, "__version__", "9.9.0")
     assert not GlyphCache().supported
+
+
+def test_a_sweep_has_at_least_twelve_frames_and_names_the_live_controls(explorer):
+    import base64
+    import io
+    import re
+
+    from PIL import Image
+
+    from flightlib.plotting import DPI_KEY, TEXT_KEY
+
+    first = next(c for c in explorer.controls if c.kind != "choice")
+    with pytest.raises(ValueError, match=f"at least {MIN_FRAMES} settings"):
+        explorer.sweep(first.name, first.grid(MIN_FRAMES - 1))
+    html = explorer.sweep(first.name).data
+    frames = re.findall(r"data:image/png;base64,([^\"']+)", html)
+    assert len(frames) == MIN_FRAMES
+    info = Image.open(io.BytesIO(base64.b64decode(re.sub(r"[\\\s]", "", frames[0])))).info
+    assert float(info[TEXT_KEY]) > 0 and float(info[DPI_KEY]) == explorer.dpi
+    others = [c.label for c in explorer.controls if c.name != first.name]
+    live = re.search(r'<p class="flightlib-sweep-live">(.*?)</p>', html)
+    if others:
+        assert live and all(label in live.group(1) for label in others)
+    else:
+        assert live is None

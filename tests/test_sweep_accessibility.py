@@ -9,6 +9,7 @@ import re
 import pytest
 
 from flightlib.explorers import all_explorers
+from flightlib.explorers._base import MIN_FRAMES
 
 CLASSES = all_explorers()
 
@@ -17,7 +18,7 @@ CLASSES = all_explorers()
 def sweep_html(request):
     explorer = request.param()
     first = next(c for c in explorer.controls if c.kind != "choice")
-    return first, explorer.sweep(first.name, first.grid(2)).data
+    return first, explorer.sweep(first.name, first.grid(MIN_FRAMES)).data
 
 
 def test_frame_image_has_a_text_alternative(sweep_html):
@@ -25,7 +26,7 @@ def test_frame_image_has_a_text_alternative(sweep_html):
     alt = re.search(r'<img id="_anim_img[0-9a-f]+" alt="([^"]*)"', html)
     assert alt, "the sweep's frame image has no alt attribute"
     text = alt.group(1)
-    assert len(text) > 40 and "Explorer figure" in text and "frame 1 of 2" in text
+    assert len(text) > 40 and "Explorer figure" in text and f"frame 1 of {MIN_FRAMES}" in text
     assert not re.search(r"\.(png|jpe?g|svg)\b", text), text
     assert "$" not in text and "\\" not in text, f"mathtext left in the alt text: {text}"
 
@@ -51,7 +52,7 @@ def test_the_slider_shows_its_setting(sweep_html):
 def test_explicit_alt_is_used_and_checked():
     explorer = CLASSES[0]()
     first = next(c for c in explorer.controls if c.kind != "choice")
-    html = explorer.sweep(first.name, first.grid(2), alt="Two frames of a test figure").data
-    assert 'alt="Two frames of a test figure (shown at' in html
+    html = explorer.sweep(first.name, first.grid(MIN_FRAMES), alt="Frames of a test figure").data
+    assert 'alt="Frames of a test figure (shown at' in html
     with pytest.raises(TypeError, match="alt"):
-        explorer.sweep(first.name, first.grid(2), alt="  ")
+        explorer.sweep(first.name, first.grid(MIN_FRAMES), alt="  ")

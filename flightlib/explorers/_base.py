@@ -6,15 +6,26 @@ import itertools
 import re
 import time
 from contextlib import contextmanager
+from html import escape
 
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .._validation import as_flag, as_int
+from ..plotting import DPI_KEY, TEXT_KEY, drawn_text_sizes
 from ._accessibility import accessible_animation, figure_description
 from ._controls import Control
 from ._glyphs import GlyphCache
+
+#: The fewest frames a static sweep may have: enough to follow a parameter's effect step by
+#: step (the default grid has this many).
+MIN_FRAMES = 12
+
+
+def _listed(names: list[str]) -> str:
+    """``["a", "b", "c"]`` as ``"a, b and c"``."""
+    return names[0] if len(names) == 1 else ", ".join(names[:-1]) + " and " + names[-1]
 
 __all__ = ["Explorer", "MODEL_ERRORS", "nice_limit"]
 
@@ -325,7 +336,9 @@ class Explorer:
     def sweep(self, name: str, values=None, *, interval_ms: int = 250, alt: str | None = None,
               **fixed):
         """A kernel-free stand-in for the widget: the figure at each of ``values`` of control
-        ``name`` (default: 12 points of its range), other controls at ``fixed`` or default.
+        ``name`` (default: `MIN_FRAMES` points of its range; fewer is an error, as is a choice
+        swept through fewer than all its options), other controls at ``fixed`` or default.
+        Below the player a sentence names the controls the live `widget` has besides.
 
         The frame image carries a text alternative: ``alt`` (what the figure shows; by default
         one made from the panels' titles and axis labels) followed by the control's current
@@ -351,9 +364,12 @@ class Explorer:
                              f"got {name!r}")
         if alt is not None and (not isinstance(alt, str) or not alt.strip()):
             raise TypeError(f"alt must be a non-empty string, got {alt!r:.40}")
-        frames = list(control.grid(12) if values is None else values)
-        if not frames:
-            raise ValueError("values must hold at least one setting")
+        frames = list(control.grid(MIN_FRAMES) if values is None else values)
+        # a choice is swept through all its options; a number through MIN_FRAMES or more
+        least = len(control.options) if control.kind == "choice" else MIN_FRAMES
+        if len(frames) < least:
+            raise ValueError(f"values must hold at least {least} settings (a sweep shows a "
+                             f"parameter's effect frame by frame), got {len(frames)}")
         title = self._sweep_title
         blank = title.get_text()
 
@@ -374,6 +390,12 @@ class Explorer:
         engine = self.figure.get_layout_engine()
         writer = HTMLWriter(fps=1000 / interval_ms, embed_frames=True, default_mode="once",
                             embed_limit=40.0)
+        # the size of the smallest text of a frame, in every frame's PNG text chunks (the book's
+        # figure test reads it): measured on a full draw at the first setting
+        self.update(**{**fixed, name: frames[0]})
+        title.set_text(f"{control.label} = {shown(frames[0])}")
+        metadata = {TEXT_KEY: f"{min(drawn_text_sizes(self.figure), default=0.0):.2f}",
+                    DPI_KEY: f"{self.figure.dpi:g}"}
         try:
             with matplotlib.rc_context({"figure.autolayout": False,
                                         "figure.constrained_layout.use": False}):
@@ -385,7 +407,8 @@ class Explorer:
                     for value in frames:
                         self.update(**{**fixed, name: value})
                         title.set_text(f"{control.label} = {shown(value)}")
-                        writer.grab_frame(facecolor=facecolor, transparent=False)
+                        writer.grab_frame(facecolor=facecolor, transparent=False,
+                                          metadata=metadata)
                 html = path.read_text()
         finally:
             self.figure.set_layout_engine(engine)
@@ -398,4 +421,10 @@ class Explorer:
         html = re.sub(r'<link[^>]*font-awesome[^>]*>', "", html)
         description = alt.strip() if alt is not None else figure_description(self.figure)
         settings = [f"{control.label} = {shown(v)}" for v in frames]
-        return HTML(accessible_animation(html, description, control.label, settings))
+        others = [c.label for c in self.controls if c.name != name]
+        page = accessible_animation(html, description, control.label, settings)
+        if others:
+            page += ('<p class="flightlib-sweep-live">This page sweeps ' + escape(control.label)
+                     + ' only. The live explorer, run in JupyterLab, also lets you change '
+                     + escape(_listed(others)) + '.</p>')
+        return HTML(page)
