@@ -46,7 +46,9 @@ def exercise_id(exercise) -> str:
 
 def answer_text(value: float) -> str:
     """How a solution prints an answer: six significant figures."""
-    return f"{value:.6g}"
+    from ._validation import as_scalar
+
+    return f"{as_scalar(value, 'value'):.6g}"
 
 
 @dataclass(frozen=True)

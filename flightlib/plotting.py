@@ -535,7 +535,7 @@ def drawn_text_sizes(fig) -> list[float]:
 
     Text.draw = draw
     try:
-        fig.canvas.draw()
+        fig.draw_without_rendering()   # a full draw on any canvas, no pixels
     finally:
         Text.draw = original
     return sizes
@@ -544,9 +544,17 @@ def drawn_text_sizes(fig) -> list[float]:
 def text_px(fig, smallest_pt: float | None = None, *, shown_px: float = COLUMN_PX,
             natural_px: float | None = None) -> float:
     """The smallest text of ``fig`` in CSS px when its image is shown ``shown_px`` wide (never
-    wider than its natural width, as the book's images): ``pt * dpi / 72 * scale``."""
-    pt = min(drawn_text_sizes(fig), default=np.inf) if smallest_pt is None else smallest_pt
-    natural = fig.get_figwidth() * fig.dpi if natural_px is None else natural_px
+    wider than its natural width, as the book's images): ``pt * dpi / 72 * scale``.
+    ``smallest_pt`` defaults to the smallest drawn text, ``natural_px`` to the figure's width."""
+    from matplotlib.figure import Figure
+
+    if not isinstance(fig, Figure):
+        raise TypeError(f"fig must be a matplotlib Figure, got {type(fig).__name__}")
+    pt = (min(drawn_text_sizes(fig), default=np.inf) if smallest_pt is None
+          else as_scalar(smallest_pt, "smallest_pt", positive=True))
+    shown_px = as_scalar(shown_px, "shown_px", positive=True)
+    natural = (fig.get_figwidth() * fig.dpi if natural_px is None
+               else as_scalar(natural_px, "natural_px", positive=True))
     return pt * fig.dpi / 72 * min(1.0, shown_px / natural)
 
 
@@ -563,15 +571,12 @@ def book_png(fig, **savefig_kw) -> bytes:
     return buffer.getvalue()
 
 
-def show_book_figures(shell=None) -> None:
-    """Show this notebook's pyplot figures as `book_png` images (call it in the setup cell,
-    after ``import matplotlib.pyplot``). Outside IPython it does nothing."""
-    if shell is None:
-        try:
-            from IPython import get_ipython
-        except ImportError:  # pragma: no cover - IPython is a dependency
-            return
-        shell = get_ipython()
+def show_book_figures() -> None:
+    """Show this notebook's pyplot figures as `book_png` images (call it in the setup cell).
+    Outside IPython it does nothing."""
+    from IPython import get_ipython
+
+    shell = get_ipython()
     if shell is None:
         return
     import matplotlib.pyplot  # noqa: F401 - activates the inline backend's formatter first

@@ -47,6 +47,7 @@ from flightlib import admittances as adm
 from flightlib import aerodynamics as aero
 from flightlib import (
     aircraft,
+    answers,
     checks,
     explorers,
     level_crossings,
@@ -76,6 +77,7 @@ VALIDATED_MODULES = [
     "flightlib.mode_sensitivity",
     "flightlib.aircraft",
     "flightlib.checks",
+    "flightlib.answers",
     "flightlib.tables",
     "flightlib.admittances",
     "flightlib.routh",
@@ -131,6 +133,7 @@ RESULT_TYPES = {
     tr.FourierSeries, tr.PartialFraction, rp.Correlation, rp.Spectrum, rp.SpectralMoments,
     rp.ProcessRecord, tb.RandomFourierModes, modes.Mode, modes.ModeShape,
     mode_sensitivity.EigenvalueSensitivity, mode_sensitivity.RootSweep, checks.Check,
+    answers.Verdict,
     adm.FrequencyResponse, ls.Eigensystem, ls.ModalProperties, ls.ChainFactors,
     ws.EnsembleStatistics, ws.Synthesis, ad.MonteCarloVariance, pr.BladeState,
     sf.WronskianGreenFunction, sf.StateSystemFunction, plotting.Block, plotting.Arrow,
@@ -143,6 +146,7 @@ NO_ARGUMENTS = {
     explorers.Explorer,   # abstract: its subclasses are driven by tests/test_explorers.py
     tr.laplace_table, aircraft.b747_longitudinal, aircraft.b747_lateral,
     aircraft.vtol_hover_exercise_2_4, checks.ledger_dir, sf.table1, ws.appendix3_fit,
+    plotting.show_book_figures,   # registers a formatter in IPython; outside it, nothing
 }
 
 
@@ -388,6 +392,17 @@ add(_checker,
     text=("label", "route"), unchecked=("computed", "expected"),
     id="checks.for_chapter.check (cross-check)")
 add(checks.quote_numbers, dict(quote="(0.0489)"), text=("quote",))
+add(checks.read_answers, dict(folder=Path(flightlib.__file__).parent),
+    allow={"folder": {"str"}})  # a str is a path; "abc" is refused as a missing folder
+add(_checker.answer, dict(exercise="99.1", value=1.5, rtol=0.005, atol=0.0, reason="3 figures"),
+    text=("reason",), nonnegative=("rtol", "atol"), id="checks.for_chapter.check.answer")
+_ANSWERS = {"2.1": {"value": 1.5, "rtol": 0.005, "atol": 0.0}}
+add(answers.check_answer, dict(exercise="2.1", value=1.5, answers=_ANSWERS),
+    unchecked=("answers",),  # a table or a path (load_answers refuses a missing file)
+    allow={"value": {"none"}})  # None is "not answered yet", the handout's template
+add(answers.load_answers, dict(path=Path(__file__).parent / "data" / "answers.json"),
+    allow={"path": {"str"}})  # a str is a path; "abc" is refused as a missing file
+add(answers.answer_text, dict(value=1.5))
 add(checks.code_fingerprint, dict(chapter=Path(__file__).parent.parent / "chapters"
                                   / "01-transforms.md"),
     unchecked=("chapter",))  # a path; jupytext refuses what is not a readable chapter
@@ -788,6 +803,12 @@ add(plotting.arrow,
          linestyle="--", linewidth=1.4, head=True, curvature=0.2, fontsize=12.0),
     ndim={"start": (1,), "end": (1,), "offset": (1,)}, text=("text",),
     positive=("linewidth", "fontsize"), allow={"text": {"empty"}})   # empty: no label
+add(plotting.drawn_text_sizes, dict(fig=_ax.figure))
+add(plotting.text_px, dict(fig=_ax.figure, smallest_pt=9.0, shown_px=688.0, natural_px=670.0),
+    positive=("smallest_pt", "shown_px", "natural_px"))
+add(plotting.book_png, dict(fig=_ax.figure))
+add(plotting.panels, dict(n=3, ncols=2, height=2.6, width=6.7), positive=("n", "ncols", "height",
+                                                                          "width"))
 add(plotting.polyline_arrow,
     dict(ax=_ax, points=np.array([[0.0, 0.0], [0.0, 1.0], [1.0, 1.0]]), color="C2",
          linewidth=1.4, head=False),

@@ -104,3 +104,75 @@ def test_refusals(ax):
         plotting.polyline_arrow(ax, [(0.0, 0.0, 1.0), (1.0, 1.0, 1.0)])
     with pytest.raises(TypeError, match="ax"):
         plotting.arrow("an axes", (0, 0), (1, 0))
+
+
+# ---- figures sized for the column ---------------------------------------------------------
+
+def test_panels_reflow_into_rows_of_two_as_wide_as_the_column():
+    import matplotlib.pyplot as plt
+
+    from flightlib.plotting import COLUMN_WIDTH, panels
+
+    fig, axes = panels(3, height=2.0)
+    try:
+        assert len(axes) == 3 and len(fig.axes) == 3          # the fourth cell is removed
+        assert fig.get_size_inches().tolist() == [COLUMN_WIDTH, 4.0]
+        rows = sorted({round(ax.get_position().y0, 3) for ax in axes}, reverse=True)
+        assert len(rows) == 2
+    finally:
+        plt.close(fig)
+
+
+def test_drawn_text_sizes_counts_only_what_is_drawn():
+    from matplotlib.figure import Figure
+
+    from flightlib.plotting import drawn_text_sizes
+
+    fig = Figure()
+    ax = fig.subplots()
+    ax.plot([0, 1], label="a")
+    ax.legend(fontsize=7.5)
+    ax.text(0.5, 0.5, "hidden", fontsize=3, visible=False)
+    ax.text(0.5, 0.5, "   ", fontsize=4)
+    ax.set_xlabel("x", fontsize=9)
+    sizes = drawn_text_sizes(fig)
+    assert min(sizes) == 7.5 and 9.0 in sizes and 3.0 not in sizes and 4.0 not in sizes
+
+
+def test_book_png_carries_the_smallest_text_and_the_rule_scales_with_width():
+    import io
+
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    from flightlib.plotting import DPI_KEY, TEXT_KEY, book_png, text_px
+
+    fig = Figure(figsize=(13.76, 3), dpi=100)   # twice the column: shown at half size
+    ax = fig.subplots()
+    ax.set_title("t", fontsize=11)
+    ax.tick_params(labelsize=12)
+    info = Image.open(io.BytesIO(book_png(fig))).info
+    assert float(info[TEXT_KEY]) == 11.0 and float(info[DPI_KEY]) == 100.0
+    assert text_px(fig, shown_px=688) == pytest.approx(11 * 100 / 72 / 2)
+    assert text_px(fig, shown_px=5000) == pytest.approx(11 * 100 / 72)   # never enlarged
+
+
+def test_show_book_figures_makes_the_notebook_show_book_pngs():
+    import io
+
+    from IPython.core.interactiveshell import InteractiveShell
+    from matplotlib.figure import Figure
+    from PIL import Image
+
+    from flightlib.plotting import TEXT_KEY, show_book_figures
+
+    shell = InteractiveShell.instance()
+    try:
+        show_book_figures()
+        fig = Figure()
+        fig.subplots().set_xlabel("x", fontsize=8.5)
+        png = shell.display_formatter.formatters["image/png"](fig)
+        assert float(Image.open(io.BytesIO(png)).info[TEXT_KEY]) == 8.5
+        assert shell.display_formatter.formatters["image/png"](Figure()) is None   # empty
+    finally:
+        InteractiveShell.clear_instance()

@@ -102,3 +102,39 @@ def test_nothing_is_cut_at_the_right_edge(book_page, doc):
     for width, clipped in found.items():
         assert not clipped, f"{doc} at {width} px: {len(clipped)} elements cut: " \
             + "; ".join(clipped[:6])
+
+
+#: Tables of the article wider than the column, and whether each sits in a box that scrolls
+#: sideways and shows that it does (the shadow at the hidden edge: a gradient background).
+WIDE_TABLES = """() => {
+  const column = document.querySelector('.bd-article').getBoundingClientRect().width;
+  const out = [];
+  for (const table of document.querySelectorAll('.bd-article table')) {
+    if (table.scrollWidth <= column + 1) continue;
+    let p = table.parentElement, box = null;
+    while (p && !p.classList.contains('bd-article')) {
+      if (['auto', 'scroll'].includes(getComputedStyle(p).overflowX)) { box = p; break; }
+      p = p.parentElement;
+    }
+    out.push({width: table.scrollWidth, boxed: !!box && box.clientWidth <= column + 1,
+              cue: !!box && getComputedStyle(box).backgroundImage.includes('gradient'),
+              text: table.textContent.trim().slice(0, 40)});
+  }
+  return out;
+}"""
+
+
+@pytest.mark.parametrize("doc", CHAPTERS + ["book/ledger", "book/notation"])
+def test_a_table_wider_than_its_column_scrolls_in_a_box_with_a_cue(book_page, doc):
+    page, _ = book_page(doc)
+    found = {}
+    try:
+        for viewport in (PHONE, DESKTOP):
+            _at(page, viewport)
+            found[viewport["width"]] = page.evaluate(WIDE_TABLES)
+    finally:
+        _at(page, DESKTOP_PAGE)
+    for width, tables in found.items():
+        bad = [t for t in tables if not (t["boxed"] and t["cue"])]
+        assert not bad, f"{doc} at {width} px: tables wider than the column without a " \
+                        f"scroll box and its cue: {bad}"

@@ -81,10 +81,13 @@ class Explorer:
     """
 
     controls: tuple[Control, ...] = ()
-    figsize: tuple[float, float] = (9.0, 5.0)
-    #: 100 dots per inch: a figure 11 inches wide fills a notebook 1280 px wide at one image
-    #: pixel per screen pixel, and the 12-point text of `RC` is 17 px high, readable on a
-    #: classroom projector from the back of the room.
+    #: ``(WIDTH, height)`` [in]. The book shows a sweep in its 688 CSS px column, shrunk from
+    #: the figure's ``WIDTH * dpi`` px, so the smallest text of `RC`, 11 pt, is
+    #: 11 * 100 / 72 * 688 / 940 = 11.2 CSS px there, above the book's 11 px floor
+    #: (`flightlib.plotting.MIN_TEXT_PX`); in JupyterLab the live image is 940 px wide.
+    figsize: tuple[float, float] = (9.4, 4.6)
+    WIDTH = 9.4
+    #: 100 dots per inch: one image pixel per screen pixel in JupyterLab.
     dpi: int = 100
     #: Text sizes of every explorer figure [pt].
     RC = {"font.size": 12.0, "axes.titlesize": 12.0, "axes.labelsize": 12.0,

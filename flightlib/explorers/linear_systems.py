@@ -29,7 +29,7 @@ class SecondOrderExplorer(Explorer):
         Control("zeta", "ζ [-]", 0.3, 0.0, 2.0, 0.01),
         Control("omega_n", "ω_n [rad/s]", 1.0, 0.3, 5.0, kind="log"),
     )
-    figsize = (11.0, 7.2)
+    figsize = (Explorer.WIDTH, 6.6)
     S_XLIM = (-6.0, 1.5)
     S_YLIM = (-5.5, 5.5)
     n_time = 240

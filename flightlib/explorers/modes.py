@@ -45,7 +45,7 @@ class ModesExplorer(Explorer):
         Control("M_u", "M_u [1/(m s)]", 3.548e-4, -3.0e-3, 1.0e-3, 5e-5),
         Control("Z_w", "Z_w [1/s]", -0.3149, -1.0, -0.05, 0.005),
     )
-    figsize = (11.0, 6.6)
+    figsize = (Explorer.WIDTH, 6.0)
 
     def setup(self, fig):
         self.base = aircraft.b747_longitudinal()
@@ -114,8 +114,8 @@ class ModesExplorer(Explorer):
         for m in r["modes"]:
             lam = m.eigenvalues[0]
             if m.oscillatory:
-                lines.append(f"{m.name}: {lam.real:+.4f}±{lam.imag:.4f}j  "
-                             f"ζ={m.damping_ratio:.3f} T={m.period:.3g} s")
+                lines.append(f"{m.name}: {lam.real:+.4f}±{lam.imag:.4f}j")
+                lines.append(f"   ζ={m.damping_ratio:.3f}  T={m.period:.3g} s")
             else:
                 lines.append(f"{m.name}: {lam.real:+.4f}")
         self.info.set_text("\n".join(lines))

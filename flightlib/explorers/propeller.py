@@ -47,7 +47,7 @@ class PropellerGustExplorer(Explorer):
         Control("blades", "blades B", 3, 2, 6, 1, kind="int"),
         Control("sears", "sections", "quasi-static", kind="choice", options=tuple(_SEARS)),
     )
-    figsize = (11.0, 4.8)
+    figsize = (Explorer.WIDTH, 4.4)
 
     def setup(self, fig):
         # fixed axes boxes instead of the constrained layout, which would be solved again at
@@ -55,7 +55,7 @@ class PropellerGustExplorer(Explorer):
         fig.set_layout_engine("none")
         # room above for the sweep title, below for the readout line
         self.ax_f = fig.add_axes((0.075, 0.25, 0.36, 0.63))
-        self.ax_t = fig.add_axes((0.53, 0.25, 0.45, 0.63))
+        self.ax_t = fig.add_axes((0.55, 0.25, 0.42, 0.63))
         self.ax_f.set_yscale("log")
         self.ax_f.yaxis.set_minor_locator(NullLocator())
         self.ax_f.set_ylim(1e-7, 1e-1)
@@ -65,7 +65,7 @@ class PropellerGustExplorer(Explorer):
         self.stems = self.ax_f.vlines([], 1e-9, 1e-9, color="C0", lw=2)
         (self.heads,) = self.ax_f.plot([], [], "o", color="C0", ms=4)
         self.point = self.ax_f.axhline(1e-9, color="C3", ls="--", lw=1, label="point approx.")
-        self.ax_f.legend(loc="upper right", fontsize=10)
+        self.ax_f.legend(loc="upper right", fontsize=11)
         self.t = np.linspace(0.0, 2 * np.pi * _REVS, 361)
         self.t_sim = self.t[::12]
         (self.series,) = self.ax_t.plot(self.t / (2 * np.pi), 0 * self.t, color="C0", lw=1.5,
@@ -78,7 +78,7 @@ class PropellerGustExplorer(Explorer):
         self.ax_t.set_ylim(-2.2, 2.2)
         label(self.ax_t, "time Ω t / 2π [revolutions]", "Z / |Z_w| of the point approx. [-]",
               "normal force history")
-        self.ax_t.legend(loc="upper right", fontsize=10)
+        self.ax_t.legend(loc="upper right", fontsize=11)
         self.info = self.strip_text(1)
 
     def _propeller(self, J, blades, sears):

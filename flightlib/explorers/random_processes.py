@@ -59,7 +59,7 @@ class CrossingExplorer(Explorer):
         Control("bandwidth", "bandwidth Ω [rad/s]", 1.0, 0.2, 5.0, kind="log"),
         Control("seed", "seed", 1, 0, 20, 1, kind="int"),
     )
-    figsize = (11.0, 6.8)
+    figsize = (Explorer.WIDTH, 6.2)
 
     def setup(self, fig):
         self.ax_x, self.ax_r = fig.subplots(2, 1, height_ratios=[1.2, 1])

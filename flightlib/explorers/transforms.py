@@ -35,7 +35,7 @@ class PoleZeroExplorer(Explorer):
         Control("z", "zero [1/s]", -3.0, -4.0, 2.0, 0.05),
         Control("response", "input", "impulse", kind="choice", options=("impulse", "step")),
     )
-    figsize = (11.0, 5.0)
+    figsize = (Explorer.WIDTH, 4.6)
 
     def setup(self, fig):
         self.ax_s, self.ax_t = fig.subplots(1, 2, width_ratios=[1, 1.7])

@@ -71,7 +71,7 @@ class WindModelExplorer(Explorer):
         Control("altitude", "altitude h [km]", 8.0, 1.0, 19.0, 0.1),   # the grid step
         Control("omega", "ω [rad/km]", 0.1, 0.01, 10.0, kind="log"),
     )
-    figsize = (11.0, 4.8)
+    figsize = (Explorer.WIDTH, 4.4)
 
     def __init__(self):
         self.filter = truth_filter()
@@ -89,7 +89,7 @@ class WindModelExplorer(Explorer):
                                      label="frozen |H_f|")
         self.v_w = ax1.axvline(0.1, color="0.4", lw=0.8)
         ax1.set_ylim(1e-1, 3e2)
-        ax1.legend(loc="lower left", fontsize=10)
+        ax1.legend(loc="lower left", fontsize=11)
         plotting.label(ax1, "ω [rad/km]", "|H| [(m/s) km$^{1/2}$]", "at the chosen altitude")
         (self.l_sys_h,) = ax2.semilogy(ALTITUDES, np.ones_like(ALTITUDES), "C0",
                                        label="system |H|")
@@ -107,7 +107,7 @@ class WindModelExplorer(Explorer):
         (self.l_err,) = ax3.loglog(sizes, 100 * self.errors["error"][:, start], "C3s--",
                                    label="at the chosen altitude")
         ax3.set_ylim(0.05, 100)
-        ax3.legend(loc="lower left", fontsize=10)
+        ax3.legend(loc="lower left", fontsize=11)
         plotting.label(ax3, "soundings n", "variance error [%]", "synthesized model")
         for ax in self.axes:          # minor ticks on log axes cost most of a redraw
             ax.minorticks_off()
@@ -123,16 +123,20 @@ class WindModelExplorer(Explorer):
     def _readout(self, fig):
         """The clauses of `READOUT` along the bottom (static, in the blitted background) and
         the texts of the two values after them (``t_h``, ``t_w``), in the same monospace."""
-        first = self.strip_text(1)
+        first = self.strip_text(len(self.READOUT))
         renderer = fig.canvas.get_renderer()
         font = {"fontsize": first.get_fontsize(), "family": "monospace", "ha": "left",
                 "va": "bottom"}
-        x, y = first.get_position()
+        x0, y0 = first.get_position()
         width = fig.bbox.width
         space = first.get_fontsize() * 0.6 * fig.dpi / 72 / width   # a monospace advance
+        line = 1.3 * first.get_fontsize() / 72 / fig.get_figheight()  # a row, as strip_text
         self.readout, values = [], []
         for k, (clause, widest) in enumerate(self.READOUT):
+            # one clause per row, the first on top
+            x, y = x0, y0 + (len(self.READOUT) - 1 - k) * line
             text = first if k == 0 else fig.text(x, y, "", **font)
+            text.set_position((x, y))
             text.set_text(clause)
             text.set_in_layout(False)
             end = text.get_window_extent(renderer).x1 / width
@@ -140,8 +144,6 @@ class WindModelExplorer(Explorer):
             value.set_in_layout(False)
             self.readout.append(text)
             values.append(value)
-            # the next clause starts three spaces after this one's widest value
-            x = value.get_window_extent(renderer).x1 / width + 3 * space
         self.t_h, self.t_w = values
 
     def animated_artists(self):
