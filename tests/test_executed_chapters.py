@@ -1,4 +1,5 @@
-"""What the book's execution of the chapters produced: no warnings on stderr.
+"""What the book's execution of the chapters produced: no warnings on stderr, and numbers a
+reader can read (no numpy reprs, no raw 17-digit floats).
 
 Run by ``make test`` after ``make book`` (marker ``book``: it reads the built book, uses no
 browser). myst-nb keeps each executed chapter in ``build/_build/jupyter_execute/chapters/``. A
@@ -10,6 +11,7 @@ output with these notebooks (``python -m book.tooling compare``).
 from __future__ import annotations
 
 import os
+import re
 from pathlib import Path
 
 import nbformat
@@ -36,3 +38,26 @@ def test_chapter_prints_no_warnings(chapter):
               if out.output_type == "stream" and out.name == "stderr" and out.text.strip()]
     assert not stderr, f"{chapter.name} wrote to stderr: " + "; ".join(
         f"cell {i}: {text[:200]}" for i, text in stderr[:3])
+
+
+#: What a reader should not see in an output: a numpy scalar's repr (``np.float64(0.5)``), and
+#: a float printed with all its digits (15 or more after the point: Python's repr of a float
+#: that is not short), where a rounded value was meant.
+NUMPY_REPR = re.compile(r"\bnp\.(?:float|int|uint|complex|bool)\w*\(")
+RAW_FLOAT = re.compile(r"(?<![\w.])-?\d+\.\d{15,}")
+
+
+def _texts(cell):
+    for out in cell.get("outputs", []):
+        if out.output_type == "stream":
+            yield out.text
+        elif "data" in out and "text/plain" in out.data:
+            yield out.data["text/plain"]
+
+
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
+def test_outputs_show_rounded_numbers_not_numpy_reprs(chapter):
+    found = [(i, m.group(0)) for i, cell in enumerate(_executed(chapter).cells)
+             if cell.cell_type == "code" for text in _texts(cell)
+             for m in [*NUMPY_REPR.finditer(text), *RAW_FLOAT.finditer(text)]]
+    assert not found, f"{chapter.name}: " + "; ".join(f"cell {i}: {s}" for i, s in found[:8])
