@@ -416,7 +416,7 @@ def quadratic_roots(zeta, omega_n) -> np.ndarray:
 # --------------------------------------------------------------------------------------
 # Modes and their measures (Etkin (3.3,25)-(3.3,29); McLean 3.2)
 # --------------------------------------------------------------------------------------
-LN2 = np.log(2.0)
+LN2 = float(np.log(2.0))   # a Python float, so the modes' times print as numbers
 
 
 @dataclass(frozen=True)
