@@ -579,8 +579,12 @@ def show_book_figures() -> None:
     shell = get_ipython()
     if shell is None:
         return
-    import matplotlib.pyplot  # noqa: F401 - activates the inline backend's formatter first
+    import matplotlib.pyplot as plt
     from matplotlib.figure import Figure
+
+    # pyplot loads its backend at the first figure, and the inline backend then registers its
+    # own PNG formatter: load it now, so that the one registered below is the one used
+    plt.close(plt.figure())
 
     def formatter(fig):
         if not fig.axes and not fig.lines:   # as matplotlib-inline: an empty figure is not shown
