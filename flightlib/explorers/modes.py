@@ -84,7 +84,7 @@ class ModesExplorer(Explorer):
         # the verdict on growth, between the response and the list of roots (never on a curve)
         self.growth = self.ax_info.text(0.0, 1.0, "", transform=self.ax_info.transAxes,
                                         va="top", fontsize=12, color="C3")
-        self.info = self.ax_info.text(0.0, 0.68, "", transform=self.ax_info.transAxes,
+        self.info = self.ax_info.text(0.0, 0.62, "", transform=self.ax_info.transAxes,
                                       va="top", fontsize=11, family="monospace")
         # the layout sizes the panels, not their changing texts (a root's name can sit far
         # outside its axes, clipped)
@@ -127,8 +127,8 @@ class ModesExplorer(Explorer):
             k = int(beyond[0])
             y[k + 1:] = np.nan
             self.escape.set_data([self.t[k]], [np.clip(y[k], -_THETA_LIMIT, _THETA_LIMIT)])
-            self.growth.set_text(f"grows without bound: |θ| passes {_THETA_LIMIT:.0f}° at "
-                                 f"t = {self.t[k]:.0f} s")
+            self.growth.set_text(f"diverges: |θ| passes {_THETA_LIMIT:.0f}°\n"
+                                 f"at t = {self.t[k]:.0f} s")
             span = _THETA_LIMIT
         else:
             self.escape.set_data([], [])
