@@ -3,13 +3,13 @@
 A chapter's solution cell gives the exercise's result to its checker's ``answer`` (see
 `flightlib.checks.for_chapter`)::
 
-    check.answer("2.1", sigma_w, rtol=0.005, reason="the exercise asks for three figures")
+    check.answer("2.1", sigma_w, figures=3, reason="the exercise asks for three figures")
 
 which prints the value and, in the book build, records it with its tolerance in the chapter's
 ledger file. ``make student`` gathers the recorded answers into ``answers.json`` beside the
 handouts, where a student's call finds them::
 
-    check_answer("2.1", my_sigma_w)     # Exercise 2.1: right (within 0.5 %)
+    check_answer("2.1", my_sigma_w)     # Exercise 2.1: right (to 3 significant figures)
 
 The verdict is "right" within the recorded tolerance, and otherwise only "too high" or "too
 low": it does not give the value away.
@@ -74,7 +74,9 @@ class Verdict:
     __str__ = __repr__
 
 
-def _tolerance_text(rtol: float, atol: float) -> str:
+def _tolerance_text(rtol: float, atol: float, figures: int | None = None) -> str:
+    if figures:
+        return f"to {figures} significant figure{'s' if figures > 1 else ''}"
     parts = []
     if rtol:
         parts.append(f"{100 * rtol:.3g} %")
@@ -112,7 +114,7 @@ def check_answer(exercise: str, value, *, answers=None) -> Verdict:
     Returns
     -------
     Verdict
-        Shown as "Exercise 2.1: right (within 0.5 %)", or "too high"/"too low".
+        Shown as "Exercise 2.1: right (to 3 significant figures)", or "too high"/"too low".
     """
     exercise = exercise_id(exercise)
     table = answers if isinstance(answers, dict) else load_answers(answers)
@@ -121,7 +123,7 @@ def check_answer(exercise: str, value, *, answers=None) -> Verdict:
                          f"{', '.join(sorted(table, key=_order))}")
     entry = table[exercise]
     rtol, atol = float(entry["rtol"]), float(entry["atol"])
-    tolerance = _tolerance_text(rtol, atol)
+    tolerance = _tolerance_text(rtol, atol, entry.get("figures"))
     if value is None:
         return Verdict(exercise, "no answer", tolerance)
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \

@@ -45,7 +45,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ._validation import as_choice, as_flag, as_scalar
+from ._validation import as_choice, as_flag, as_int, as_scalar
 
 __all__ = ["KINDS", "QUOTE_WORDS", "Check", "code_fingerprint", "for_chapter", "ledger_dir",
            "quote_numbers", "read_answers", "read_ledger"]
@@ -240,11 +240,19 @@ def for_chapter(chapter: str, *, record: bool | None = None):
                                  f"({ref_text}; rtol={rtol}, atol={atol})")
         return result
 
-    def answer(exercise: str, value, *, rtol: float | None = None, atol: float | None = None,
-               reason: str):
+    def answer(exercise: str, value, *, figures: int | None = None, rtol: float | None = None,
+               atol: float | None = None, reason: str):
         """Print the result of ``exercise`` (its number as the book prints it, e.g. "2.1")
-        and record it, with the tolerance a student's value is checked to and the reason for
-        it (the precision the exercise asks for), for `flightlib.answers.check_answer`."""
+        and record it for `flightlib.answers.check_answer`, with the tolerance a student's
+        value is held to and the reason for it.
+
+        ``figures=3`` (the exercise asks for three significant figures) holds a student's
+        value to half a unit of the third figure of ``value``: the rounding of a value given
+        to three figures. Otherwise give ``rtol`` and/or ``atol`` (a Monte Carlo result's
+        standard error, a reading off a graph) and say why in ``reason``.
+        """
+        import math
+
         from .answers import EXERCISE, answer_text, exercise_id
 
         exercise = exercise_id(exercise)
@@ -254,11 +262,20 @@ def for_chapter(chapter: str, *, record: bool | None = None):
         value = as_scalar(value, "value")
         rtol_ = 0.0 if rtol is None else as_scalar(rtol, "rtol", nonnegative=True)
         atol_ = 0.0 if atol is None else as_scalar(atol, "atol", nonnegative=True)
+        if figures is not None:
+            figures = as_int(figures, "figures", low=1, high=15)
+            if rtol_ or atol_:
+                raise ValueError("give figures or rtol/atol, not both")
+            if value == 0.0:
+                raise ValueError("value 0 has no significant figures: give atol instead of "
+                                 "figures")
+            atol_ = 0.5 * 10.0 ** (math.floor(math.log10(abs(value))) - figures + 1)
         if rtol_ == 0.0 and atol_ == 0.0:
-            raise ValueError("give rtol or atol: the tolerance the exercise asks for")
+            raise ValueError("give figures, rtol or atol: the precision the exercise asks for")
         reason = _text(reason, "reason")
         if record:
-            answers[exercise] = {"value": value, "rtol": rtol_, "atol": atol_, "reason": reason,
+            answers[exercise] = {"value": value, "rtol": rtol_, "atol": atol_,
+                                 "figures": figures, "reason": reason,
                                  "printed": answer_text(value)}
             write()
         print(f"Answer to exercise {exercise}: {answer_text(value)}")

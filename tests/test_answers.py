@@ -15,7 +15,8 @@ def recorded(tmp_path, monkeypatch, capsys):
     """Chapter 2's checker records two answers in a ledger folder; their table."""
     monkeypatch.setenv("FLIGHTLIB_LEDGER_DIR", str(tmp_path))
     check = for_chapter("02-random-processes")
-    check.answer("2.1", 1.23456789, rtol=0.005, reason="three significant figures")
+    check.answer("2.1", 1.23456789, figures=3, reason="three significant figures")
+    check.answer("2.2", 1.23456789, rtol=0.005, reason="a standard error of 0.5 %")
     check.answer("2.3b", -40.0, atol=0.5, reason="to the nearest degree")
     printed = capsys.readouterr().out
     return read_answers(tmp_path), printed
@@ -24,6 +25,7 @@ def recorded(tmp_path, monkeypatch, capsys):
 def test_the_solution_prints_what_it_records(recorded):
     table, printed = recorded
     assert printed.splitlines() == ["Answer to exercise 2.1: 1.23457",
+                                    "Answer to exercise 2.2: 1.23457",
                                     "Answer to exercise 2.3b: -40"]
     assert table["2.1"]["value"] == 1.23456789 and table["2.1"]["printed"] == "1.23457"
     assert table["2.1"]["chapter"] == "02-random-processes"
@@ -31,9 +33,16 @@ def test_the_solution_prints_what_it_records(recorded):
 
 def test_verdicts_right_high_low_and_unanswered(recorded):
     table, _ = recorded
-    assert check_answer("2.1", 1.2346, answers=table).right
+    # three figures: half a unit of the third figure, 1.23 +- 0.005
+    assert table["2.1"]["atol"] == pytest.approx(0.005) and table["2.1"]["rtol"] == 0.0
+    assert check_answer("2.1", 1.23, answers=table).right
+    assert check_answer("2.1", 1.239, answers=table).right
+    assert check_answer("2.1", 1.24, answers=table).verdict == "too high"
+    assert check_answer("2.1", 1.229, answers=table).verdict == "too low"
     assert repr(check_answer("2.1", 1.2346, answers=table)) == \
-        "Exercise 2.1: right (within 0.5 %)"
+        "Exercise 2.1: right (to 3 significant figures)"
+    assert repr(check_answer("2.2", 1.2346, answers=table)) == \
+        "Exercise 2.2: right (within 0.5 %)"
     assert check_answer("2.1", 1.1 * 1.23456789, answers=table).verdict == "too high"
     assert check_answer("2.1", 0.9 * 1.23456789, answers=table).verdict == "too low"
     assert check_answer("2.3b", -40.4, answers=table).right
@@ -73,8 +82,14 @@ def test_bad_input_names_the_argument(recorded, exercise, value, error, match):
 def test_an_answer_needs_a_tolerance_and_its_own_chapter(tmp_path, monkeypatch):
     monkeypatch.setenv("FLIGHTLIB_LEDGER_DIR", str(tmp_path))
     check = for_chapter("02-random-processes")
-    with pytest.raises(ValueError, match="give rtol or atol"):
+    with pytest.raises(ValueError, match="give figures, rtol or atol"):
         check.answer("2.1", 1.0, reason="r")
+    with pytest.raises(ValueError, match="not both"):
+        check.answer("2.1", 1.0, figures=3, rtol=0.01, reason="r")
+    with pytest.raises(ValueError, match="value 0 has no significant figures"):
+        check.answer("2.1", 0.0, figures=3, reason="r")
+    with pytest.raises(TypeError, match="figures"):
+        check.answer("2.1", 1.0, figures=2.5, reason="r")
     with pytest.raises(ValueError, match="not an exercise of chapter"):
         check.answer("3.1", 1.0, rtol=0.01, reason="r")
     with pytest.raises(TypeError, match="reason"):

@@ -394,8 +394,10 @@ add(_checker,
 add(checks.quote_numbers, dict(quote="(0.0489)"), text=("quote",))
 add(checks.read_answers, dict(folder=Path(flightlib.__file__).parent),
     allow={"folder": {"str"}})  # a str is a path; "abc" is refused as a missing folder
-add(_checker.answer, dict(exercise="99.1", value=1.5, rtol=0.005, atol=0.0, reason="3 figures"),
+add(_checker.answer, dict(exercise="99.1", value=1.5, rtol=0.005, atol=0.0, reason="0.5 %"),
     text=("reason",), nonnegative=("rtol", "atol"), id="checks.for_chapter.check.answer")
+add(_checker.answer, dict(exercise="99.1", value=1.5, figures=3, reason="three figures"),
+    text=("reason",), positive=("figures",), id="checks.for_chapter.check.answer (figures)")
 _ANSWERS = {"2.1": {"value": 1.5, "rtol": 0.005, "atol": 0.0}}
 add(answers.check_answer, dict(exercise="2.1", value=1.5, answers=_ANSWERS),
     unchecked=("answers",),  # a table or a path (load_answers refuses a missing file)
