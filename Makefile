@@ -117,19 +117,39 @@ CHP := $(CLASSROOM)/node_modules/.bin/configurable-http-proxy
 STUDENTS ?= 8
 CLASSROOM_CHAPTER ?= 01-transforms
 
-.PHONY: student student-check classroom
+.PHONY: student student-check grade grade-check classroom
 
-# Every chapter as a notebook without its solutions, in $(STUDENT)/NN-name.ipynb.
-student: $(STAMP) ## the student handouts, build/student/NN-name.ipynb
+# Every chapter as a handout to hand in, in $(STUDENT)/NN-name.ipynb, with $(STUDENT)/answers.json
+# (the answers check_answer compares with, from the book build's ledger: run `make book` first;
+# a missing or stale ledger stops here), released by nbgrader from the course $(GRADING) (the
+# lecturer's: source notebooks with the hidden tests, gradebook), and executed top to bottom,
+# each in a fresh kernel in $(STUDENT), so that its figures are there before a student runs it.
+GRADING := $(BUILD)/grading
+student: $(STAMP) ## the student handouts, build/student/NN-name.ipynb (after make book)
 	@rm -rf $(STUDENT)
-	$(BIN)/python -m classroom.student $(STUDENT) $(CHAPTERS)
+	$(BIN)/python -m classroom.student --ledger $(BUILD)/ledger --course $(GRADING) \
+	    $(STUDENT) $(CHAPTERS)
 
-# The handouts executed top to bottom (each in a fresh kernel), then checked by the test.
-student-check: student ## execute every handout and test it
-	@rm -rf $(BUILD)/student-executed
-	$(BIN)/python -m classroom.student --execute $(BUILD)/student-executed $(STUDENT)/*.ipynb
-	FLIGHTLIB_STUDENT_EXECUTED=$(CURDIR)/$(BUILD)/student-executed MPLBACKEND=Agg \
-	    $(BIN)/python -m pytest tests/test_student.py -p no:cacheprovider -q
+# The executed handouts tested (tests/test_student.py: no error, no answer given away, each
+# answered with its solutions' code gets "right"), then the grading test (grade-check).
+student-check: student ## test the executed handouts and the grading
+	FLIGHTLIB_STUDENT_EXECUTED=$(CURDIR)/$(STUDENT) FLIGHTLIB_CLASSROOM_TESTS=1 MPLBACKEND=Agg \
+	    $(BIN)/python -m pytest tests/test_student.py tests/test_grading.py -m "not book" \
+	    -p no:cacheprovider -q
+
+# A lecturer's grading: every handout in $(SUBMISSIONS)/<student>/NN-name.ipynb autograded by
+# nbgrader against $(GRADING) (offline, local kernels), the scores per student and exercise in
+# $(SCORES). The release it grades against is the last `make student`'s.
+SUBMISSIONS ?= submissions
+SCORES ?= scores.csv
+grade: $(STAMP) ## grade handed-in handouts: make grade SUBMISSIONS=dir [SCORES=scores.csv]
+	$(BIN)/python -m classroom.grade $(SUBMISSIONS) --out $(SCORES) --course $(GRADING)
+
+# The classroom's own test on a made-up chapter (tests/test_grading.py): its answers, its handout,
+# and the grading of four made-up submissions; needs no built book (about a minute of kernels).
+grade-check: $(STAMP) ## test answers and grading on a made-up chapter
+	FLIGHTLIB_CLASSROOM_TESTS=1 MPLBACKEND=Agg \
+	    $(BIN)/python -m pytest tests/test_grading.py -p no:cacheprovider -q
 
 # The hub's environment: the reader's image plus JupyterHub (classroom/requirements.txt, the
 # lock of classroom/requirements.in), with postBuild's Lab and kernel settings, as a hub built
