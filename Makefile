@@ -158,13 +158,17 @@ classroom: $(CLASSROOM_VENV)/.installed $(CHP) ## benchmark: STUDENTS on a real 
 
 # ---- The reader's targets: the book as one PDF, accessibility, binary wheels ----------------
 # `make pdf`: the single-page build of the book (the same execution cache as `make book`, so
-# nothing is executed twice), printed by chromium to $(PDF) (book/pdf.py), then checked
-# with poppler's pdftotext/pdfimages (tests/test_pdf.py). `make a11y`: axe-core over every page
+# nothing is executed twice), printed by chromium as two editions in $(PDF_DIR) (book/pdf.py):
+# the student's, without the solutions, and the lecturer's, with each chapter's solutions in
+# an appendix; both are copied into the HTML book ($(HTML_PDF), which its front page links),
+# then checked with poppler (tests/test_pdf.py). `make a11y`: axe-core over every page
 # of the built HTML book, figures' text alternatives, MathJax's assistive MathML
 # (tests/test_accessibility.py; run `make book` first). `make wheels-check`: every pin of both
 # locks has a binary wheel for CPython 3.11, 3.12 and 3.13 (asks PyPI; slow).
 SINGLEHTML := $(BUILD)/_build/singlehtml
-PDF := $(BUILD)/book.pdf
+PDF_DIR := $(BUILD)/pdf
+PDFS := $(PDF_DIR)/flightlib-student.pdf $(PDF_DIR)/flightlib-lecturer.pdf
+HTML_PDF := $(BUILD)/_build/html/pdf
 # 3.11.7: several pins need Python >= 3.11.5, and pip reads a bare "3.11" as 3.11.0
 WHEEL_PYTHONS := 3.11.7 3.12 3.13
 
@@ -193,13 +197,15 @@ lock: $(STAMP) ## regenerate environment.txt and requirements/reader.txt from th
 	$(LOCK) --no-annotate classroom/requirements.in -c $(BUILD)/lock/reader-pins.txt \
 	    -o classroom/requirements.txt
 
-pdf: $(STAMP) $(MATHJAX) ## the book as one PDF, build/book.pdf, and its test
+pdf: $(STAMP) $(MATHJAX) ## the student's and the lecturer's PDF, build/pdf/, and their test
 	$(BIN)/python -m book.tooling cache-guard $(BUILD)/.jupyter_cache $(BUILD)/_build
 	$(BIN)/jupyter-book build . --config book/_config.yml --toc _toc.yml \
 	    --path-output $(BUILD) --builder singlehtml -W -n --keep-going
-	$(BIN)/python -m book.pdf $(SINGLEHTML) $(PDF)
+	$(BIN)/python -m book.pdf $(SINGLEHTML) $(PDF_DIR)
+	@mkdir -p $(HTML_PDF) && cp $(PDFS) $(HTML_PDF)/
 	$(BIN)/python -m pytest tests/test_pdf.py -m pdf -p no:cacheprovider
-	@echo "PDF: $(CURDIR)/$(PDF), $$(pdfinfo $(PDF) | awk '/^Pages:/ {print $$2}') pages"
+	@for pdf in $(PDFS); do \
+	  echo "PDF: $(CURDIR)/$$pdf, $$(pdfinfo $$pdf | awk '/^Pages:/ {print $$2}') pages"; done
 
 a11y: $(STAMP) ## axe-core over every page of the built book
 	$(BIN)/python -m pytest tests/test_accessibility.py -m browser -p no:cacheprovider

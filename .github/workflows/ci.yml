@@ -48,19 +48,19 @@ jobs:
       - name: Test, build the book and the PDF (.ci/run)
         run: bash .ci/run
 
-      - name: Keep the PDF and the accessibility results
+      - name: Keep the PDFs and the accessibility results
         if: always()
         uses: actions/upload-artifact@v6
         with:
           name: book-python${{ matrix.python }}
           path: |
-            build/book.pdf
+            build/pdf/
             build/accessibility/
           if-no-files-found: ignore
 
-      - name: Put the PDF beside the HTML book
+      - name: Put the PDFs beside the HTML book (make pdf did; said again for the upload)
         if: matrix.python == '3.12' && github.event_name == 'push' && github.ref == 'refs/heads/main'
-        run: cp build/book.pdf build/_build/html/book.pdf
+        run: mkdir -p build/_build/html/pdf && cp build/pdf/flightlib-*.pdf build/_build/html/pdf/
 
       - name: Upload the HTML book for Pages
         if: matrix.python == '3.12' && github.event_name == 'push' && github.ref == 'refs/heads/main'
