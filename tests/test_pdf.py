@@ -11,7 +11,8 @@ pdfinfo, pdftoppm), each test for the student's and the lecturer's edition.
   its centre lies in;
 * the student's edition holds no solution text (taken from the single-page build's
   sphinx-exercise solutions); the lecturer's holds every solution, in the appendix after its
-  chapter, headed with its exercise's number and title;
+  chapter, headed with its exercise's number and title, and each exercise names the page of
+  its solution;
 * no page is more than half empty, except the last page of a document (and the title page and
   the contents);
 * every chapter title (with its number) and every section heading of the chapters and of the
@@ -411,6 +412,20 @@ def test_lecturer_appendix_heads_each_solution_with_its_exercise():
         at = text.find(title, max(position, head))
         assert head >= 0 and at > head, f"{title} is not headed in chapter {chapter}'s appendix"
         position = at
+
+
+def test_lecturer_exercises_give_their_solutions_page():
+    pages = _pages("lecturer")
+    refs = []
+    for number, page in enumerate(pages, start=1):
+        for exercise, target in re.findall(
+                r"Exercise (\d+\.\d+) .*?Its solution is in the appendix of this chapter, "
+                r"page (\d+)", _norm(page)):
+            refs.append((number, exercise, int(target)))
+    assert len(refs) >= len(_solution_phrases()) - 2, refs   # an exercise split over pages
+    wrong = [r for r in refs if r[2] <= r[0] or f"Exercise {r[1]} (" not in
+             _norm(pages[r[2] - 1])]
+    assert not wrong, f"references to a solution's page that is not its page: {wrong[:5]}"
 
 
 # ---- pages --------------------------------------------------------------------------------
