@@ -37,6 +37,7 @@ import re
 import shutil
 import statistics
 import subprocess
+import tempfile
 import unicodedata
 import xml.etree.ElementTree as ET
 from pathlib import Path
@@ -305,14 +306,13 @@ def _word_heights(edition: str) -> dict[str, list[float]]:
     path = str(_pdf(edition))
     runs: dict[int, list[tuple[float, float, float, float, str]]] = {}
     root = ET.fromstring(_run("pdftohtml", "-xml", "-i", "-stdout", "-zoom", "1", "-q", path))
+    fonts: dict[str, str] = {}
     for page in root.iter("page"):
-        fonts = {f.get("id"): f.get("family") for f in page.iter("fontspec")}
-        # fontspecs are listed on the page where a font first appears
-        _word_heights.fonts = getattr(_word_heights, "fonts", {})
-        _word_heights.fonts.update(fonts)
+        # a font's fontspec is listed on the page where it first appears
+        fonts.update({f.get("id"): f.get("family") for f in page.iter("fontspec")})
         boxes = []
         for t in page.iter("text"):
-            family = _word_heights.fonts.get(t.get("font"), "")
+            family = fonts.get(t.get("font"), "")
             kind = "code" if "Mono" in family else "body" if "Serif" in family else ""
             top, left = float(t.get("top")), float(t.get("left"))
             boxes.append((left, top, left + float(t.get("width")),
@@ -433,7 +433,7 @@ def test_lecturer_exercises_give_their_solutions_page():
 def _ink_rows(path: Path, dpi: int = 20) -> list[tuple[int, int, int]]:
     """Per page: (first row with ink, last row with ink, rows) above the footer's margin."""
     out = []
-    with __import__("tempfile").TemporaryDirectory() as tmp:
+    with tempfile.TemporaryDirectory() as tmp:
         subprocess.run(["pdftoppm", "-r", str(dpi), "-gray", str(path), f"{tmp}/p"],
                        check=True)
         for image in sorted(Path(tmp).glob("p-*.pgm")):
