@@ -141,20 +141,12 @@ def solution_answers(notebook) -> dict[str, list[str]]:
     the exercises it names as string literals, in the order of the calls (an empty list when it
     builds the number, ``check.answer(f"2.2{part}", ...)``: the ledger then has them)."""
     found: dict[str, list[str]] = {}
-    inside = None
-    for cell in notebook.cells:
-        if cell.cell_type == "code":
-            if inside is not None and "check.answer(" in cell.source:
-                ids = found.setdefault(inside, [])
-                for m in CHECK_ANSWER.finditer(cell.source):
-                    if m["exercise"] not in ids:
-                        ids.append(m["exercise"])
-            continue
-        for line in cell.source.splitlines():
-            if m := START.match(line.strip()):
-                inside = m["label"] or ""
-            elif END.match(line.strip()):
-                inside = None
+    for inside, cell in solution_cells(notebook):
+        if "check.answer(" in cell.source:
+            ids = found.setdefault(inside, [])
+            for m in CHECK_ANSWER.finditer(cell.source):
+                if m["exercise"] not in ids:
+                    ids.append(m["exercise"])
     return found
 
 
@@ -356,21 +348,26 @@ def _with_how_to_start(cells, number: int, answers: dict, handout: str):
     return [first, *cells]
 
 
-def solution_code_cells(notebook) -> list:
-    """The code cells of a chapter notebook that lie inside an exercise's solution (between a
-    ``{solution-start}`` and its ``{solution-end}``)."""
-    found, inside = [], False
+def solution_cells(notebook):
+    """``(label, cell)`` for each code cell of a chapter notebook that lies inside an
+    exercise's solution (between a ``{solution-start}`` and its ``{solution-end}``); ``label``
+    is the solution's ``{solution-start}`` label."""
+    inside = None
     for cell in notebook.cells:
         if cell.cell_type == "code":
-            if inside:
-                found.append(cell)
+            if inside is not None:
+                yield inside, cell
             continue
         for line in cell.source.splitlines():
-            if START.match(line.strip()):
-                inside = True
+            if m := START.match(line.strip()):
+                inside = m["label"] or ""
             elif END.match(line.strip()):
-                inside = False
-    return found
+                inside = None
+
+
+def solution_code_cells(notebook) -> list:
+    """The code cells of a chapter notebook that lie inside an exercise's solution."""
+    return [cell for _, cell in solution_cells(notebook)]
 
 
 def solution_code(notebook) -> list[str]:
@@ -388,17 +385,9 @@ def solution_filled(handout, chapter_notebook, factor: float = 1.0, answers: dic
 
     out = copy.deepcopy(handout)
     code: dict[str, list[str]] = {}
-    inside = None
-    for cell in chapter_notebook.cells:
-        if cell.cell_type == "code":
-            if inside is not None and cell.source.strip():
-                code.setdefault(inside, []).append(cell.source)
-            continue
-        for line in cell.source.splitlines():
-            if m := START.match(line.strip()):
-                inside = m["label"] or ""
-            elif END.match(line.strip()):
-                inside = None
+    for inside, cell in solution_cells(chapter_notebook):
+        if cell.source.strip():
+            code.setdefault(inside, []).append(cell.source)
     number = int(handout.metadata.get("flightlib", {}).get("chapter", 0)) or None
     recorded = recorded_answers(chapter_notebook, number, answers or {}) if number else {}
     first_of = {ids[0]: label for label, ids in recorded.items() if ids}

@@ -90,16 +90,21 @@ def test_the_menu_button_toggles_the_sidebar_on_a_desktop(book_page):
 
 
 @pytest.mark.parametrize("doc", CHAPTERS + ["book/ledger"])
-def test_nothing_is_cut_at_the_right_edge(book_page, doc):
-    page, _ = book_page(doc)
+def _at_both_widths(page, script) -> dict:
+    """``{width: what script returns}`` at the phone's and the desktop's width."""
     found = {}
     try:
         for viewport in (PHONE, DESKTOP):
             _at(page, viewport)
-            found[viewport["width"]] = page.evaluate(CLIPPED)
+            found[viewport["width"]] = page.evaluate(script)
     finally:
         _at(page, DESKTOP_PAGE)
-    for width, clipped in found.items():
+    return found
+
+
+def test_nothing_is_cut_at_the_right_edge(book_page, doc):
+    page, _ = book_page(doc)
+    for width, clipped in _at_both_widths(page, CLIPPED).items():
         assert not clipped, f"{doc} at {width} px: {len(clipped)} elements cut: " \
             + "; ".join(clipped[:6])
 
@@ -127,14 +132,7 @@ WIDE_TABLES = """() => {
 @pytest.mark.parametrize("doc", CHAPTERS + ["book/ledger", "book/notation"])
 def test_a_table_wider_than_its_column_scrolls_in_a_box_with_a_cue(book_page, doc):
     page, _ = book_page(doc)
-    found = {}
-    try:
-        for viewport in (PHONE, DESKTOP):
-            _at(page, viewport)
-            found[viewport["width"]] = page.evaluate(WIDE_TABLES)
-    finally:
-        _at(page, DESKTOP_PAGE)
-    for width, tables in found.items():
+    for width, tables in _at_both_widths(page, WIDE_TABLES).items():
         bad = [t for t in tables if not (t["boxed"] and t["cue"])]
         assert not bad, f"{doc} at {width} px: tables wider than the column without a " \
                         f"scroll box and its cue: {bad}"
