@@ -89,7 +89,6 @@ def test_the_menu_button_toggles_the_sidebar_on_a_desktop(book_page):
         _at(page, DESKTOP_PAGE)
 
 
-@pytest.mark.parametrize("doc", CHAPTERS + ["book/ledger"])
 def _at_both_widths(page, script) -> dict:
     """``{width: what script returns}`` at the phone's and the desktop's width."""
     found = {}
@@ -102,6 +101,7 @@ def _at_both_widths(page, script) -> dict:
     return found
 
 
+@pytest.mark.parametrize("doc", CHAPTERS + ["book/ledger"])
 def test_nothing_is_cut_at_the_right_edge(book_page, doc):
     page, _ = book_page(doc)
     for width, clipped in _at_both_widths(page, CLIPPED).items():
