@@ -66,3 +66,23 @@ def test_no_notebooks_are_tracked():
     tracked = subprocess.run(["git", "ls-files", "*.ipynb"], cwd=ROOT, capture_output=True,
                              text=True, check=False).stdout.split()
     assert not tracked, f"notebooks are kept as MyST text only; git tracks {tracked}"
+
+
+@pytest.mark.parametrize("chapter", CHAPTERS, ids=lambda p: p.stem)
+def test_every_figure_is_captioned_named_and_referred_to(chapter):
+    """Each cell that draws a figure gives it a numbered caption (myst-nb's ``figure``
+    metadata with a caption and a ``fig-NN-...`` name) and the text refers to it by number."""
+    notebook = jupytext.read(chapter, fmt="md:myst")
+    text = "\n".join(cell.source for cell in notebook.cells if cell.cell_type == "markdown")
+    unnamed, unreferred = [], []
+    for k, cell in enumerate(notebook.cells):
+        if cell.cell_type != "code" or "figure-code" not in cell.metadata.get("tags", []):
+            continue
+        figure = cell.metadata.get("mystnb", {}).get("figure", {})
+        name = figure.get("name", "")
+        if not (figure.get("caption") and name.startswith(f"fig-{chapter.stem[:2]}-")):
+            unnamed.append(k)
+        elif f"{{numref}}`{name}`" not in text:
+            unreferred.append(name)
+    assert not unnamed, f"{chapter.name}: figure cells without a caption and a name: {unnamed}"
+    assert not unreferred, f"{chapter.name}: figures the text never refers to: {unreferred}"
