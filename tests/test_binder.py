@@ -220,3 +220,22 @@ def test_the_build_lock_holds_every_extension_the_book_loads():
         if not names & set(pins):
             missing[extension] = sorted(names)
     assert extensions and not missing, f"extensions whose distribution is not locked: {missing}"
+
+
+def test_post_build_switches_off_nbgrader_s_lab_panels(tmp_path, monkeypatch):
+    # JupyterLab's own page-config reader, pointed at the scratch prefix, must find nbgrader's
+    # extension disabled, and a setting already there kept
+    import json
+
+    from jupyterlab_server.config import get_static_page_config
+
+    labconfig = tmp_path / "etc" / "jupyter" / "labconfig"
+    labconfig.mkdir(parents=True)
+    (labconfig / "page_config.json").write_text(
+        json.dumps({"disabledExtensions": {"other:plugin": True}}))
+    for _ in range(2):                                  # repeatable
+        subprocess.run([sys.executable, str(ROOT / "binder" / "postBuild"), str(tmp_path)],
+                       check=True, capture_output=True, timeout=60)
+    monkeypatch.setenv("JUPYTER_CONFIG_PATH", str(tmp_path / "etc" / "jupyter"))
+    disabled = get_static_page_config(level="all")["disabledExtensions"]
+    assert disabled.get("@jupyter/nbgrader") is True and disabled.get("other:plugin") is True
