@@ -34,6 +34,7 @@ __all__ = [
     "characteristic_time",
     "count_upcrossings",
     "count_peaks",
+    "sampled_peak_ratio",
 ]
 
 TWO_PI = 2.0 * math.pi
@@ -302,3 +303,45 @@ def count_peaks(x, level=-math.inf):
     is_peak = (mid > a[..., :-2]) & (mid >= a[..., 2:]) & (mid > level)
     n = np.sum(is_peak, axis=-1)
     return int(n) if a.ndim == 1 else n
+
+
+def sampled_peak_ratio(rho_1, rho_2):
+    """Peaks above the mean per up-crossing of it, of a stationary Gaussian *sequence*.
+
+    What `count_peaks` (with ``level=0``) and `count_upcrossings` (``level=0``) count on
+    samples ``v_k`` whose correlation coefficients at one and two steps are ``rho_1`` and
+    ``rho_2``. A sample is a peak above the mean when ``v_k - v_{k-1}``, ``v_k - v_{k+1}`` and
+    ``v_k`` are all positive: the orthant probability of a trivariate normal with correlations
+    ``r_ij``, ``1/8 + (arcsin r_12 + arcsin r_13 + arcsin r_23) / (4 pi)``. An up-crossing of
+    the mean between two samples has probability ``arccos(rho_1) / (2 pi)``. On a finely
+    sampled path the ratio tends to Rice's continuous ``(1 + N_1)/2``; on a coarse one the
+    samples miss maxima and it is smaller.
+
+    Returns
+    -------
+    (ratio, p_peak, p_up) : tuple of float
+        The ratio, and the two probabilities per sample.
+
+    Examples
+    --------
+    Independent samples: a sample is the largest of three and positive with probability
+    1/3 - 1/24 = 7/24, and an up-crossing has probability 1/4:
+
+    >>> round(sampled_peak_ratio(0.0, 0.0)[0] * 6, 12)
+    7.0
+    """
+    r1 = as_scalar(rho_1, "rho_1", low=-1.0, high=1.0)
+    r2 = as_scalar(rho_2, "rho_2", low=-1.0, high=1.0)
+    if r1 >= 1.0:
+        raise ValueError(f"rho_1 must be below 1 (samples that are not all equal), got {r1}")
+    cov = np.array([[2 * (1 - r1), 1 - 2 * r1 + r2, 1 - r1],
+                    [1 - 2 * r1 + r2, 2 * (1 - r1), 1 - r1],
+                    [1 - r1, 1 - r1, 1.0]])
+    corr = cov / np.sqrt(np.outer(np.diag(cov), np.diag(cov)))
+    if np.any(np.linalg.eigvalsh(corr) < -1e-12):
+        raise ValueError(f"rho_1 = {r1} and rho_2 = {r2} are not the correlations of a "
+                         f"stationary sequence (their covariance is not positive semidefinite)")
+    r = np.clip(corr[np.triu_indices(3, 1)], -1.0, 1.0)
+    p_peak = float(1 / 8 + np.arcsin(r).sum() / (4 * math.pi))
+    p_up = math.acos(r1) / TWO_PI
+    return p_peak / p_up, p_peak, p_up

@@ -74,6 +74,7 @@ __all__ = [
     "slope_joint_pdf",
     "ProcessRecord",
     "gaussian_process",
+    "synthesis_correlation",
 ]
 
 TWO_PI = 2.0 * math.pi
@@ -843,6 +844,24 @@ class ProcessRecord:
     x: np.ndarray
 
 
+def _synthesis_grid(spectrum, duration, dt):
+    """The frequency grid of `gaussian_process`: ``(N, d_omega, k, Phi(k d_omega))``."""
+    if not callable(spectrum):
+        raise TypeError(f"spectrum must be a callable Phi(omega), got {type(spectrum).__name__}")
+    duration = as_scalar(duration, "duration", positive=True)
+    dt = as_scalar(dt, "dt", positive=True)
+    N = int(round(duration / dt))
+    if N < 4:
+        raise ValueError(f"duration must hold at least 4 samples of dt, got {duration / dt:g}")
+    d_omega = TWO_PI / (N * dt)
+    k = np.arange(N // 2 + 1)
+    phi = as_array(spectrum(k * d_omega), "spectrum(omega)", nonnegative=True)
+    if phi.shape != k.shape:
+        raise ValueError(f"spectrum must return values of the shape of its argument {k.shape}, "
+                         f"got {phi.shape}")
+    return N, d_omega, k, phi
+
+
 def gaussian_process(spectrum: Callable, duration, dt, rng=None, *, n_paths=None):
     """Sample paths of a stationary Gaussian process with a given Etkin spectrum.
 
@@ -883,20 +902,8 @@ def gaussian_process(spectrum: Callable, duration, dt, rng=None, *, n_paths=None
     >>> rec.x.shape, round(float(rec.t[1]), 2)
     ((10000,), 0.05)
     """
-    if not callable(spectrum):
-        raise TypeError(f"spectrum must be a callable Phi(omega), got {type(spectrum).__name__}")
-    duration = as_scalar(duration, "duration", positive=True)
-    dt = as_scalar(dt, "dt", positive=True)
-    N = int(round(duration / dt))
-    if N < 4:
-        raise ValueError(f"duration must hold at least 4 samples of dt, got {duration / dt:g}")
+    N, d_omega, k, phi = _synthesis_grid(spectrum, duration, dt)
     rows = 1 if n_paths is None else as_int(n_paths, "n_paths", low=1)
-    d_omega = TWO_PI / (N * dt)
-    k = np.arange(N // 2 + 1)
-    phi = as_array(spectrum(k * d_omega), "spectrum(omega)", nonnegative=True)
-    if phi.shape != k.shape:
-        raise ValueError(f"spectrum must return values of the shape of its argument {k.shape}, "
-                         f"got {phi.shape}")
     gen = as_generator(rng)
     z = gen.standard_normal((rows, k.size)) + 1j * gen.standard_normal((rows, k.size))
     c = np.sqrt(phi * d_omega / 2.0) * z
@@ -907,3 +914,35 @@ def gaussian_process(spectrum: Callable, duration, dt, rng=None, *, n_paths=None
     x = np.fft.irfft(c * N, n=N, axis=-1)
     t = dt * np.arange(N)
     return ProcessRecord(t=t, x=x[0] if n_paths is None else x)
+
+
+def synthesis_correlation(spectrum: Callable, duration, dt, lags):
+    """Correlation coefficients of `gaussian_process`'s samples at ``lags`` steps of ``dt``.
+
+    The exact ones of the synthesised sequence (not of the continuous process): the grid sum
+    of ``Phi(omega_k) cos(omega_k m dt)`` over the same lines, weighted 1 at omega = 0 and at
+    the Nyquist frequency and 2 elsewhere, as the generator's coefficients are. The spectrum is
+    cut at the Nyquist frequency ``pi / dt``, so at small lags they differ from the continuous
+    process's rho(m dt) by what lies beyond it.
+
+    Returns
+    -------
+    ndarray
+        rho at each lag (1 at lag 0).
+
+    Examples
+    --------
+    >>> rho = synthesis_correlation(lambda w: gaussian_spectrum(w, 1.0, 2.0), 500.0, 0.05,
+    ...                             [0, 1])
+    >>> rho.round(4).tolist()
+    [1.0, 0.995]
+    """
+    N, d_omega, k, phi = _synthesis_grid(spectrum, duration, dt)
+    dt = as_scalar(dt, "dt", positive=True)
+    m = as_array(lags, "lags", ndim=(0, 1))
+    weight = np.where((k == 0) | (2 * k == N), 1.0, 2.0) * phi
+    total = weight.sum()
+    if total <= 0:
+        raise ValueError("spectrum must be positive somewhere on the grid, got zero everywhere")
+    return np.array([float(np.sum(weight * np.cos(k * d_omega * lag * dt)) / total)
+                     for lag in np.atleast_1d(m)])

@@ -242,6 +242,9 @@ add(rp.two_time_pdf, dict(v1=_lags, v2=np.array([0.5, 0.0, -1.0]), sigma=1.0, R=
 add(rp.slope_joint_pdf, dict(v=_lags, vdot=np.array([0.5, 0.0, -1.0]), sigma=1.0,
                              sigma_dot=2.0),
     positive=("sigma", "sigma_dot"), matched=(("vdot", "v"),))
+add(rp.synthesis_correlation, dict(spectrum=lambda w: rp.gaussian_spectrum(w, 1.0, 2.0),
+                                  duration=20.0, dt=0.25, lags=np.array([0.0, 1.0, 2.0])),
+    positive=("duration", "dt"), ndim={"lags": (0, 1)})
 add(rp.gaussian_process,
     dict(spectrum=lambda w: rp.gaussian_spectrum(w, 1.0, 2.0), duration=6.4, dt=0.1, rng=1,
          n_paths=2),
@@ -264,6 +267,7 @@ _tau = np.linspace(0.0, 10.0, 101)
 add(level_crossings.characteristic_time, dict(tau=_tau, rho=np.exp(-_tau)),
     nonnegative=("tau",), ndim={"tau": (1,), "rho": (1,)}, matched=(("rho", "tau"),))
 add(level_crossings.count_upcrossings, dict(x=_x, level=0.5), ndim={"x": (1, 2)})
+add(level_crossings.sampled_peak_ratio, dict(rho_1=0.995, rho_2=0.981))   # rho_2 >= 2 rho_1^2 - 1
 add(level_crossings.count_peaks, dict(x=_x, level=0.5), ndim={"x": (1, 2)},
     allow={"level": {"inf", "-inf"}})  # the default -inf counts every peak
 

@@ -185,3 +185,38 @@ def test_one_concept_per_module_no_reexports():
     rec = tb.simulate_filter(tb.dryden_filter(1.0, 300.0, 100.0), 1.0, 0.1, rng=0)
     assert type(rec) is rp.ProcessRecord
     assert not hasattr(tb, "FilterRecord")
+
+
+def test_sampled_peak_ratio_against_scipy_and_a_simulated_sequence():
+    import scipy.signal
+    import scipy.stats
+
+    from flightlib.level_crossings import count_peaks, count_upcrossings, sampled_peak_ratio
+
+    r1, r2 = 0.9, 0.7
+    ratio, p_peak, p_up = sampled_peak_ratio(r1, r2)
+    cov = np.array([[2 * (1 - r1), 1 - 2 * r1 + r2, 1 - r1],
+                    [1 - 2 * r1 + r2, 2 * (1 - r1), 1 - r1], [1 - r1, 1 - r1, 1.0]])
+    # scipy's quasi-Monte Carlo cdf is good to its default abseps, 1e-5
+    assert p_peak == pytest.approx(scipy.stats.multivariate_normal(
+        np.zeros(3), cov, seed=0).cdf(np.zeros(3)), abs=1e-5)
+    # an AR(2) sequence with those correlations: rho_k = a1 rho_{k-1} + a2 rho_{k-2}
+    a2 = (r2 - r1 ** 2) / (1 - r1 ** 2)
+    a1 = r1 * (1 - a2)
+    rng = np.random.default_rng(5)
+    n = 400_000
+    v = scipy.signal.lfilter([1.0], [1.0, -a1, -a2], rng.standard_normal(n))[1000:]
+    peaks, ups = count_peaks(v, 0.0), count_upcrossings(v, 0.0)
+    # each count is near-Poisson over ~35 000 events: 4 standard errors of the ratio
+    se = ratio * math.sqrt(1 / peaks + 1 / ups)
+    assert peaks / ups == pytest.approx(ratio, abs=4 * se)
+    assert peaks / v.size == pytest.approx(p_peak, rel=4 / math.sqrt(peaks))
+
+
+def test_sampled_peak_ratio_refuses_impossible_correlations():
+    from flightlib.level_crossings import sampled_peak_ratio
+
+    with pytest.raises(ValueError, match="rho_1"):
+        sampled_peak_ratio(1.0, 1.0)
+    with pytest.raises(ValueError, match="not the correlations"):
+        sampled_peak_ratio(0.9, -0.9)

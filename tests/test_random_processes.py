@@ -337,3 +337,29 @@ def test_bad_inputs_name_the_argument():
         rp.gaussian_process(lambda w: np.ones_like(w), 10.0, 0.1, n_paths=0)
     with pytest.raises(TypeError, match="omega"):
         rp.spectral_moments(np.ones(5))
+
+
+def test_synthesis_correlation_is_that_of_the_generated_samples():
+    from flightlib.random_processes import (
+        gaussian_process,
+        gaussian_spectrum,
+        synthesis_correlation,
+    )
+
+    def phi(w):
+        return gaussian_spectrum(w, 1.0, 2.0)
+
+    rho = synthesis_correlation(phi, 20.0, 0.25, [0, 1, 2, 5])
+    paths = gaussian_process(phi, 20.0, 0.25, rng=3, n_paths=4000).x
+    # the synthesis's exact variance, the same grid sum at lag 0 (80 samples, d_omega = 2 pi/20)
+    k = np.arange(41)
+    w = 2 * np.pi * k / 20.0
+    variance = np.sum(np.where((k == 0) | (k == 40), 1.0, 2.0) * phi(w)) * 2 * np.pi / 20.0
+    x = paths / np.sqrt(variance)
+    # lag-m products of each path, averaged along the path (the sequence is periodic, as the
+    # FFT synthesis makes it), then over paths: their spread over paths gives the standard error
+    for lag, expected in zip([1, 2, 5], rho[1:], strict=True):
+        per_path = np.mean(x * np.roll(x, -lag, axis=-1), axis=-1)
+        se = per_path.std(ddof=1) / np.sqrt(per_path.size)
+        assert per_path.mean() == pytest.approx(expected, abs=4 * se)
+    assert rho[0] == 1.0
