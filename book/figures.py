@@ -22,7 +22,7 @@ import sys
 from dataclasses import dataclass
 from pathlib import Path
 
-from flightlib.plotting import COLUMN_PX, DPI_KEY, MIN_TEXT_PX, TEXT_KEY
+from flightlib.plotting import COLUMN_PX, DPI_KEY, MIN_TEXT_PX, TEXT_KEY, shown_text_px
 
 #: A sweep's frames: base64 PNGs in its JavaScript (with escaped line breaks).
 FRAME = re.compile(r"data:image/png;base64,([A-Za-z0-9+/=\\\s]+)")
@@ -42,7 +42,7 @@ class FigureText:
         """The smallest text [CSS px] with the image shown ``shown`` px wide (at most its own)."""
         if self.smallest_pt is None or self.dpi is None:
             return None
-        return self.smallest_pt * self.dpi / 72 * min(1.0, shown / self.natural_px)
+        return shown_text_px(self.smallest_pt, self.dpi, self.natural_px, shown)
 
 
 def png_text(data: bytes, where: str) -> FigureText:

@@ -206,11 +206,11 @@ def _answer_cells(exercise: str, recorded: list[str], answers: dict):
     if not recorded:
         cells.append(nbformat.v4.new_code_cell(""))
         return cells
-    from flightlib.answers import _tolerance_text  # the wording of check_answer's verdicts
+    from flightlib.answers import tolerance_text  # the wording of check_answer's verdicts
 
     for ex in recorded:
         var, entry = _var(ex), answers.get(ex)
-        tolerance = (": checked " + _tolerance_text(float(entry["rtol"]), float(entry["atol"]),
+        tolerance = (": checked " + tolerance_text(float(entry["rtol"]), float(entry["atol"]),
                                                     entry.get("figures")) if entry else "")
         what = f"your value for exercise {ex}" + (f" (part {ex[-1]})" if ex[-1].isalpha() else "")
         work = nbformat.v4.new_code_cell(

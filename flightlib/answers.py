@@ -27,7 +27,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["EXERCISE", "ANSWERS_FILE", "Verdict", "check_answer", "load_answers",
-           "answer_text"]
+           "answer_text", "tolerance_text"]
 
 #: An exercise as the book numbers it: chapter, a dot, the exercise's number in the chapter,
 #: and an optional part letter ("2.1", "4.3b").
@@ -74,7 +74,13 @@ class Verdict:
     __str__ = __repr__
 
 
-def _tolerance_text(rtol: float, atol: float, figures: int | None = None) -> str:
+def tolerance_text(rtol: float, atol: float, figures: int | None = None) -> str:
+    """How a verdict states an answer's tolerance: "to 3 significant figures", "within 0.5 %"."""
+    from ._validation import as_int, as_scalar
+
+    rtol = as_scalar(rtol, "rtol", nonnegative=True)
+    atol = as_scalar(atol, "atol", nonnegative=True)
+    figures = None if figures is None else as_int(figures, "figures", low=1, high=15)
     if figures:
         return f"to {figures} significant figure{'s' if figures > 1 else ''}"
     parts = []
@@ -123,7 +129,7 @@ def check_answer(exercise: str, value, *, answers=None) -> Verdict:
                          f"{', '.join(sorted(table, key=_order))}")
     entry = table[exercise]
     rtol, atol = float(entry["rtol"]), float(entry["atol"])
-    tolerance = _tolerance_text(rtol, atol, entry.get("figures"))
+    tolerance = tolerance_text(rtol, atol, entry.get("figures"))
     if value is None:
         return Verdict(exercise, "no answer", tolerance)
     if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)) \

@@ -20,7 +20,8 @@ from ._validation import as_array, as_choice, as_flag, as_int, as_scalar
 __all__ = ["PALETTE", "LINESTYLES", "line_cycle", "label", "splane", "stem_lines",
            "mark_unstable_region", "DIAGRAM_FONTSIZE", "Block", "Arrow", "block", "arrow",
            "polyline_arrow", "COLUMN_WIDTH", "COLUMN_PX", "MIN_TEXT_PX", "BOOK_RC",
-           "panels", "drawn_text_sizes", "text_px", "book_png", "show_book_figures"]
+           "panels", "drawn_text_sizes", "text_px", "shown_text_px", "text_chunks",
+           "book_png", "show_book_figures"]
 
 #: Line colours that stay apart for readers with colour-vision deficiency: the blue,
 #: vermillion, bluish green and reddish purple of Okabe & Ito's colour-universal-design
@@ -555,7 +556,23 @@ def text_px(fig, smallest_pt: float | None = None, *, shown_px: float = COLUMN_P
     shown_px = as_scalar(shown_px, "shown_px", positive=True)
     natural = (fig.get_figwidth() * fig.dpi if natural_px is None
                else as_scalar(natural_px, "natural_px", positive=True))
-    return pt * fig.dpi / 72 * min(1.0, shown_px / natural)
+    return shown_text_px(pt, fig.dpi, natural, shown_px)
+
+
+def shown_text_px(pt: float, dpi: float, natural_px: float, shown_px: float) -> float:
+    """Text of ``pt`` points in an image drawn at ``dpi``, ``natural_px`` wide, shown
+    ``shown_px`` wide (never enlarged, as the book's images): ``pt * dpi / 72 * scale``
+    CSS px."""
+    pt, dpi = as_scalar(pt, "pt", positive=True), as_scalar(dpi, "dpi", positive=True)
+    natural_px = as_scalar(natural_px, "natural_px", positive=True)
+    shown_px = as_scalar(shown_px, "shown_px", positive=True)
+    return pt * dpi / 72 * min(1.0, shown_px / natural_px)
+
+
+def text_chunks(fig) -> dict[str, str]:
+    """The PNG text chunks of a book figure: its smallest drawn text [pt] and its dpi."""
+    return {TEXT_KEY: f"{min(drawn_text_sizes(fig), default=0.0):.2f}",
+            DPI_KEY: f"{fig.dpi:g}"}
 
 
 def book_png(fig, **savefig_kw) -> bytes:
@@ -563,11 +580,10 @@ def book_png(fig, **savefig_kw) -> bytes:
     its dpi in text chunks (`TEXT_KEY`, `DPI_KEY`), which the book's figure test reads."""
     from io import BytesIO
 
-    smallest = min(drawn_text_sizes(fig), default=0.0)
+    chunks = text_chunks(fig)        # checks fig
     buffer = BytesIO()
     savefig_kw.setdefault("bbox_inches", "tight")
-    fig.savefig(buffer, format="png", metadata={TEXT_KEY: f"{smallest:.2f}",
-                                                DPI_KEY: f"{fig.dpi:g}"}, **savefig_kw)
+    fig.savefig(buffer, format="png", metadata=chunks, **savefig_kw)
     return buffer.getvalue()
 
 

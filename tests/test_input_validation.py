@@ -409,6 +409,8 @@ add(answers.check_answer, dict(exercise="2.1", value=1.5, answers=_ANSWERS),
 add(answers.load_answers, dict(path=Path(__file__).parent / "data" / "answers.json"),
     allow={"path": {"str"}})  # a str is a path; "abc" is refused as a missing file
 add(answers.answer_text, dict(value=1.5))
+add(answers.tolerance_text, dict(rtol=0.005, atol=0.0, figures=3), nonnegative=("rtol", "atol"),
+    positive=("figures",))
 add(checks.code_fingerprint, dict(chapter=Path(__file__).parent.parent / "chapters"
                                   / "01-transforms.md"),
     unchecked=("chapter",))  # a path; jupytext refuses what is not a readable chapter
@@ -813,6 +815,9 @@ add(plotting.drawn_text_sizes, dict(fig=_ax.figure))
 add(plotting.text_px, dict(fig=_ax.figure, smallest_pt=9.0, shown_px=688.0, natural_px=670.0),
     positive=("smallest_pt", "shown_px", "natural_px"))
 add(plotting.book_png, dict(fig=_ax.figure))
+add(plotting.text_chunks, dict(fig=_ax.figure))
+add(plotting.shown_text_px, dict(pt=9.0, dpi=100.0, natural_px=670.0, shown_px=688.0),
+    positive=("pt", "dpi", "natural_px", "shown_px"))
 add(plotting.panels, dict(n=3, ncols=2, height=2.6, width=6.7), positive=("n", "ncols", "height",
                                                                           "width"))
 add(plotting.polyline_arrow,

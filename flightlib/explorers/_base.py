@@ -13,7 +13,7 @@ from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 
 from .._validation import as_flag, as_int
-from ..plotting import DPI_KEY, TEXT_KEY, drawn_text_sizes
+from ..plotting import text_chunks
 from ._accessibility import accessible_animation, figure_description
 from ._controls import Control
 from ._glyphs import GlyphCache
@@ -397,8 +397,7 @@ class Explorer:
         # figure test reads it): measured on a full draw at the first setting
         self.update(**{**fixed, name: frames[0]})
         title.set_text(f"{control.label} = {shown(frames[0])}")
-        metadata = {TEXT_KEY: f"{min(drawn_text_sizes(self.figure), default=0.0):.2f}",
-                    DPI_KEY: f"{self.figure.dpi:g}"}
+        metadata = text_chunks(self.figure)
         try:
             with matplotlib.rc_context({"figure.autolayout": False,
                                         "figure.constrained_layout.use": False}):
